@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>camera_publish</name>
+  <version>0.1.0</version>
+  <description>camera_publisher.py: CSI camera, webcam or file to /camera/image_raw and /image_size.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>morbot_common</depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,5 @@
+# Installs the ROS-free Python package src/camera_publish (catkin_python_setup); do not run directly.
+from setuptools import setup
+from catkin_pkg.python_setup import generate_distutils_setup
+
+setup(**generate_distutils_setup(packages=["camera_publish"], package_dir={"": "src"}))

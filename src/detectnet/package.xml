@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>detectnet</name>
+  <version>0.1.0</version>
+  <description>detectnet_ros_node.py: offline COCO object detection to vision_msgs/Detection2DArray and an overlay image.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>vision_msgs</depend>
+  <depend>morbot_common</depend>
+  <test_depend>rostest</test_depend>
+</package>

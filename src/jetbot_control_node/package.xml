@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>jetbot_control_node</name>
+  <version>0.1.0</version>
+  <description>jetbot_controller.py: /cmd_vel to the motors (JetBot MotorHAT, Yahboom ROS expansion board over serial), with a deadman watchdog.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>morbot_common</depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>morbot_common</name>
+  <version>0.1.0</version>
+  <description>Shared ROS-free helpers of the MorBot workspace: image encodings, parameter loading, throttled logging helpers, the newest-frame buffer.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""Shared ROS-free helpers of the MorBot workspace: image encodings, parameter loading, throttled logging helpers, the newest-frame buffer."""

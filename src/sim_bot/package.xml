@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>sim_bot</name>
+  <version>0.1.0</version>
+  <description>A headless kinematic simulator replacing the JetBot / ROSMASTER motors, camera and LiDAR.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>tf2_msgs</depend>
+  <depend>morbot_common</depend>
+  <test_depend>rostest</test_depend>
+</package>

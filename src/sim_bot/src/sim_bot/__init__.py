@@ -1,0 +1,1 @@
+"""A headless kinematic simulator replacing the JetBot / ROSMASTER motors, camera and LiDAR."""

@@ -1,0 +1,3 @@
+# A list of 2D bounding boxes in one image.
+std_msgs/Header header
+BoundingBox2D[] boxes

@@ -1,0 +1,1 @@
+"""MJPEG streaming of image topics over HTTP, API-compatible with RobotWebTools web_video_server."""

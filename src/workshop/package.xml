@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>workshop</name>
+  <version>0.1.0</version>
+  <description>The workshop scenarios (Follow the Leader, Look Me In The Eyes, The Floor Is NOT Lava, Follow The Line, Looking For Something On The Line, follow-me over MQTT): scenario nodes, launch files and rostests.</description>
+  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>vision_msgs</depend>
+  <depend>posenet</depend>
+  <depend>morbot_common</depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""The workshop scenarios (Follow the Leader, Look Me In The Eyes, The Floor Is NOT Lava, Follow The Line, Looking For Something On The Line, follow-me over MQTT): scenario nodes, launch files and rostests."""

@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""The workspace test runner: every pytest suite under tests/ and every rostest of every package.
+
+Run it through `make test` (which sets up the workspace and sources it). It exits non-zero when
+any test fails, errors or times out, and also when no test ran at all. The last line it prints is
+"N passed, N failed". Logs of each rostest go to artifacts/test_results/.
+
+Examples:
+    tests/run_all.py                         # everything
+    tests/run_all.py --no-rostest            # only the pytest suites
+    tests/run_all.py -k line_follow          # only rostests whose file name contains line_follow
+"""
+import argparse
+import glob
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ARTIFACTS = os.path.join(ROOT, "artifacts", "test_results")
+
+_SUMMARY_RE = {
+    "tests": re.compile(r"^\s*\*\s*TESTS:\s*(\d+)", re.M),
+    "errors": re.compile(r"^\s*\*\s*ERRORS:\s*(\d+)", re.M),
+    "failures": re.compile(r"^\s*\*\s*FAILURES:\s*(\d+)", re.M),
+}
+
+
+def run_group(cmd, log_path, timeout_s, env):
+    """Run cmd in its own process group, log its output, kill the whole group at the end."""
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                cwd=ROOT, start_new_session=True)
+        timed_out = False
+        try:
+            rc = proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            timed_out = True
+            rc = -1
+        # Whatever the test left behind (nodes, masters) goes with its process group.
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                break
+            time.sleep(0.5 if sig != signal.SIGKILL else 0)
+        if timed_out:
+            proc.wait()
+    with open(log_path) as log:
+        return rc, timed_out, log.read()
+
+
+def run_pytest(dirs, env, timeout_s, extra_args):
+    junit = os.path.join(ARTIFACTS, "pytest.xml")
+    if os.path.exists(junit):
+        os.remove(junit)
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+           "--junitxml", junit] + extra_args + dirs
+    print("== pytest " + " ".join(os.path.relpath(d, ROOT) for d in dirs), flush=True)
+    rc, timed_out, out = run_group(cmd, os.path.join(ARTIFACTS, "pytest.log"), timeout_s, env)
+    tail = out.strip().splitlines()[-25:]
+    print("\n".join("   " + line for line in tail), flush=True)
+    passed = failed = 0
+    if os.path.exists(junit):
+        suite = ET.parse(junit).getroot()
+        suites = [suite] if suite.tag == "testsuite" else list(suite)
+        for s in suites:
+            total = int(s.get("tests", 0))
+            bad = int(s.get("failures", 0)) + int(s.get("errors", 0))
+            skipped = int(s.get("skipped", 0))
+            failed += bad
+            passed += total - bad - skipped
+    if timed_out:
+        print("   pytest TIMED OUT after %d s" % timeout_s)
+        failed += 1
+    elif rc not in (0, 5) and failed == 0:
+        failed = 1  # pytest itself failed (collection error, crash)
+    return passed, failed
+
+
+def parse_rostest_summary(out):
+    counts = {}
+    for key, rx in _SUMMARY_RE.items():
+        found = rx.findall(out)
+        counts[key] = int(found[-1]) if found else None
+    return counts
+
+
+def run_rostest(path, env, timeout_s):
+    name = os.path.splitext(os.path.basename(path))[0]
+    pkg = os.path.basename(os.path.dirname(os.path.dirname(path)))
+    log_path = os.path.join(ARTIFACTS, "rostest-%s-%s.log" % (pkg, name))
+    start = time.time()
+    rc, timed_out, out = run_group(["rostest", "--text", path], log_path, timeout_s, env)
+    counts = parse_rostest_summary(out)
+    tests = counts["tests"] or 0
+    bad = (counts["errors"] or 0) + (counts["failures"] or 0)
+    if timed_out or rc != 0 or counts["tests"] is None:
+        bad = max(bad, 1)
+    bad = min(bad, max(tests, 1))
+    passed = max(tests - bad, 0)
+    status = "TIMEOUT" if timed_out else ("ok" if bad == 0 else "FAILED")
+    print("== rostest %-45s %-7s %d passed, %d failed  (%.0f s, log %s)" % (
+        "%s/%s" % (pkg, os.path.basename(path)), status, passed, bad, time.time() - start,
+        os.path.relpath(log_path, ROOT)), flush=True)
+    if bad:
+        print("\n".join("   | " + line for line in out.strip().splitlines()[-40:]), flush=True)
+    return passed, bad
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--pytest-dir", action="append", help="pytest paths (default: tests/)")
+    ap.add_argument("--rostest", action="append", help="rostest files (default: src/*/test/*.test)")
+    ap.add_argument("-k", dest="pattern", help="only rostests whose path contains this; passed to pytest as -k too")
+    ap.add_argument("--no-pytest", action="store_true")
+    ap.add_argument("--no-rostest", action="store_true")
+    ap.add_argument("--timeout", type=float, default=900, help="limit per rostest, seconds")
+    args = ap.parse_args(argv)
+
+    os.makedirs(ARTIFACTS, exist_ok=True)
+    env = dict(os.environ)
+    env.setdefault("ROS_IP", "127.0.0.1")
+    env["TEST_ARTIFACTS_DIR"] = os.path.dirname(ARTIFACTS)
+    ros_home = env.get("ROS_HOME") or os.path.join(ROOT, ".ros_home")
+    shutil.rmtree(os.path.join(ros_home, "log"), ignore_errors=True)
+    os.makedirs(ros_home, exist_ok=True)
+    env["ROS_HOME"] = ros_home
+
+    passed = failed = 0
+    if not args.no_pytest:
+        dirs = [os.path.abspath(d) for d in (args.pytest_dir or [os.path.join(ROOT, "tests")])]
+        extra = ["-k", args.pattern] if args.pattern else []
+        p, f = run_pytest(dirs, env, 3600, extra)
+        passed, failed = passed + p, failed + f
+    if not args.no_rostest:
+        files = args.rostest or sorted(glob.glob(os.path.join(ROOT, "src", "*", "test", "*.test")))
+        if args.pattern:
+            files = [f for f in files if args.pattern in f]
+        for path in files:
+            p, f = run_rostest(os.path.abspath(path), env, args.timeout)
+            passed, failed = passed + p, failed + f
+
+    if passed + failed == 0:
+        print("no test ran: that counts as a failure")
+    print("%d passed, %d failed" % (passed, failed))
+    return 0 if failed == 0 and passed > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,111 @@
+"""The test runner itself: a failing pytest or a failing rostest must make it exit non-zero."""
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RUNNER = os.path.join(ROOT, "tests", "run_all.py")
+
+PACKAGE_XML = """<?xml version="1.0"?>
+<package format="2">
+  <name>runner_fixture</name><version>0.0.0</version><description>fixture</description>
+  <maintainer email="a@b.c">x</maintainer><license>Apache-2.0</license>
+  <buildtool_depend>catkin</buildtool_depend>
+</package>
+"""
+
+TEST_NODE = """#!/usr/bin/env python3
+import unittest
+import rospy
+import rostest
+from std_msgs.msg import Int32
+
+class Fixture(unittest.TestCase):
+    def test_counter_value(self):
+        msg = rospy.wait_for_message("/counter", Int32, timeout=20)
+        self.assertEqual(msg.data, {expected})
+
+if __name__ == "__main__":
+    rospy.init_node("fixture_test")
+    rostest.rosrun("runner_fixture", "fixture_test", Fixture)
+"""
+
+LAUNCH = """<launch>
+  <node pkg="rostopic" type="rostopic" name="counter" args="pub -r 5 /counter std_msgs/Int32 'data: 7'"/>
+  <test test-name="fixture" pkg="runner_fixture" type="check_counter.py" time-limit="40"/>
+</launch>
+"""
+
+
+def make_rostest_package(root, expected):
+    pkg = root / "runner_fixture"
+    (pkg / "test").mkdir(parents=True)
+    (pkg / "package.xml").write_text(PACKAGE_XML)
+    node = pkg / "test" / "check_counter.py"
+    node.write_text(TEST_NODE.format(expected=expected))
+    node.chmod(0o755)
+    (pkg / "test" / "counter.test").write_text(LAUNCH)
+    return str(pkg / "test" / "counter.test")
+
+
+def run_runner(tmp_path, *args, package_root=None):
+    env = dict(os.environ)
+    env["ROS_HOME"] = str(tmp_path / "ros_home")
+    if package_root:
+        env["ROS_PACKAGE_PATH"] = str(package_root) + os.pathsep + env.get("ROS_PACKAGE_PATH", "")
+    proc = subprocess.run([sys.executable, RUNNER] + list(args), env=env, cwd=ROOT,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=300)
+    return proc.returncode, proc.stdout.strip().splitlines()[-1], proc.stdout
+
+
+def write_pytest_suite(tmp_path, body):
+    suite = tmp_path / "suite"
+    suite.mkdir()
+    (suite / "test_fixture.py").write_text(textwrap.dedent(body))
+    return str(suite)
+
+
+def test_a_failing_pytest_makes_the_runner_exit_non_zero(tmp_path):
+    suite = write_pytest_suite(tmp_path, """
+        def test_passes():
+            assert 1 + 1 == 2
+
+        def test_fails():
+            assert 1 + 1 == 3
+    """)
+    rc, last, out = run_runner(tmp_path, "--no-rostest", "--pytest-dir", suite)
+    assert rc != 0, out
+    assert last == "1 passed, 1 failed", out
+
+
+def test_a_passing_pytest_suite_exits_zero(tmp_path):
+    suite = write_pytest_suite(tmp_path, """
+        def test_passes():
+            assert sorted([3, 1, 2]) == [1, 2, 3]
+    """)
+    rc, last, out = run_runner(tmp_path, "--no-rostest", "--pytest-dir", suite)
+    assert rc == 0, out
+    assert last == "1 passed, 0 failed", out
+
+
+def test_no_test_at_all_counts_as_a_failure(tmp_path):
+    suite = write_pytest_suite(tmp_path, "X = 1\n")
+    rc, last, out = run_runner(tmp_path, "--no-rostest", "--pytest-dir", suite)
+    assert rc != 0, out
+    assert last == "0 passed, 0 failed", out
+
+
+@pytest.mark.parametrize("expected, should_pass", [(7, True), (8, False)])
+def test_a_failing_rostest_makes_the_runner_exit_non_zero(tmp_path, expected, should_pass):
+    pkg_root = tmp_path / "pkgs"
+    launch = make_rostest_package(pkg_root, expected)
+    rc, last, out = run_runner(tmp_path, "--no-pytest", "--rostest", launch, package_root=pkg_root)
+    if should_pass:
+        assert rc == 0, out
+        assert last == "1 passed, 0 failed", out
+    else:
+        assert rc != 0, out
+        assert last == "0 passed, 1 failed", out
