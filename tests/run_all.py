@@ -18,6 +18,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import xml.etree.ElementTree as ET
 
@@ -127,9 +128,9 @@ def main(argv=None):
     env = dict(os.environ)
     env.setdefault("ROS_IP", "127.0.0.1")
     env["TEST_ARTIFACTS_DIR"] = os.path.dirname(ARTIFACTS)
-    ros_home = env.get("ROS_HOME") or os.path.join(ROOT, ".ros_home")
-    shutil.rmtree(os.path.join(ros_home, "log"), ignore_errors=True)
-    os.makedirs(ros_home, exist_ok=True)
+    # A fresh ROS_HOME per run: logs and the rospack cache never touch ~/.ros, and runs
+    # started side by side do not share log folders.
+    ros_home = tempfile.mkdtemp(prefix="morbot_ros_home_")
     env["ROS_HOME"] = ros_home
 
     passed = failed = 0
@@ -148,6 +149,7 @@ def main(argv=None):
 
     if passed + failed == 0:
         print("no test ran: that counts as a failure")
+    shutil.rmtree(ros_home, ignore_errors=True)
     print("%d passed, %d failed" % (passed, failed))
     return 0 if failed == 0 and passed > 0 else 1
 

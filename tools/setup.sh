@@ -9,6 +9,10 @@ set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 log() { printf '[setup] %s\n' "$*"; }
+# One setup at a time per checkout: parallel catkin_make runs would corrupt build/.
+mkdir -p "$ROOT/.stamps"
+exec 9>"$ROOT/.stamps/setup.lock"
+flock 9
 
 # --- 1. Debian packages -------------------------------------------------------------------
 missing=()

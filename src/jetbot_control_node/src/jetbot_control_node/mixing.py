@@ -1,0 +1,39 @@
+"""Twist -> motor values, the JetBot way. Used by jetbot_controller and by sim_bot, so the
+simulated robot moves exactly as the real one would for the same /cmd_vel.
+
+The original JetBot workshop mixes a Twist into two motor values, each in [-1, 1]:
+    left  = linear.x - angular.z
+    right = linear.x + angular.z
+A motor value of 1 drives that wheel forward at full speed (direction convention of this
+workspace: positive = the wheel pushes the robot forward, whatever the wiring; see the package
+README for how the JetBot driver maps it onto the MotorHAT).
+"""
+import math
+
+# The JetBot (60 mm wheels, ~200 rpm at full duty): ~0.63 m/s per wheel; wheels 0.10 m apart.
+JETBOT_MAX_WHEEL_SPEED_MPS = 0.63
+JETBOT_WHEEL_SEPARATION_M = 0.10
+
+
+def clamp(value, low, high):
+    return low if value < low else high if value > high else value
+
+
+def is_finite_twist(*components):
+    """True when every component is a finite number (rejects NaN and +-inf)."""
+    return all(isinstance(c, (int, float)) and math.isfinite(c) for c in components)
+
+
+def twist_to_motors(linear_x, angular_z, limit=1.0):
+    """JetBot mixing: (left, right) motor values, each clamped to [-limit, limit]."""
+    left = clamp(linear_x - angular_z, -limit, limit)
+    right = clamp(linear_x + angular_z, -limit, limit)
+    return left, right
+
+
+def motors_to_body_velocity(left, right, max_wheel_speed_mps=JETBOT_MAX_WHEEL_SPEED_MPS,
+                            wheel_separation_m=JETBOT_WHEEL_SEPARATION_M):
+    """Differential drive: motor values -> (forward speed m/s, yaw rate rad/s, counter-clockwise +)."""
+    v_left = left * max_wheel_speed_mps
+    v_right = right * max_wheel_speed_mps
+    return (v_left + v_right) / 2.0, (v_right - v_left) / wheel_separation_m
