@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Looking For Something On The Line (node `line_follow_with_detection`).
+
+Follows the line like line_follower (same detector and controller, one node on cmd_vel) and
+stops as soon as /detections/info holds a detection of `~target_id`; stays stopped, or resumes
+when the target has been gone `~resume_after_s` seconds (negative = never, as the workshop).
+Parameters: see config/line_follow_with_detection.yaml and
+src/workshop/docs/looking_for_something_on_the_line.md.
+"""
+import time
+
+import rospy
+from vision_msgs.msg import Detection2DArray
+
+from morbot_common.ros_params import get_param
+from workshop.line_node import LOG_PERIOD_S, LineFollowNode
+from workshop.line_target import TargetStopLogic
+
+
+class LineFollowWithDetection:
+    def __init__(self):
+        # Read after init_node (the workshop script read it before and always got None).
+        target_id = get_param("~target_id", 1, int, 0)
+        min_score = get_param("~min_score", 0.0, float, 0.0, 1.0)
+        resume_after_s = get_param("~resume_after_s", -1.0, float)
+        self.detector_timeout_s = get_param("~detector_timeout_s", 2.0, float, 0.1)
+        self.logic = TargetStopLogic(target_id, min_score, resume_after_s if resume_after_s >= 0 else None)
+        self._last_detections_s = None
+        self.line = LineFollowNode(hold=self._hold_reason)
+        self._sub = rospy.Subscriber(get_param("~detections_topic", "/detections/info", str),
+                                     Detection2DArray, self._on_detections, queue_size=5)
+        self._timer = rospy.Timer(rospy.Duration(1.0), self._check_detector)
+        rospy.loginfo("%s: stops for class id %d (score >= %.2f), %s", rospy.get_name(), target_id,
+                      min_score, "never resumes" if self.logic.resume_after_s is None
+                      else "resumes %.1f s after the target is gone" % self.logic.resume_after_s)
+
+    def _hold_reason(self):
+        return "target in view" if self.logic.stopped else None
+
+    def _on_detections(self, msg):
+        now = time.monotonic()
+        self._last_detections_s = now
+        event = self.logic.update(msg.detections, now)
+        if event == "stop":
+            self.line.stop()  # at once, not at the next camera frame
+            rospy.loginfo("%s: target %d seen (score %.2f): stopped to look at it"
+                          % (rospy.get_name(), self.logic.target_id, self.logic.last_score))
+        elif event == "resume":
+            rospy.loginfo("%s: target gone for %.1f s: following the line again"
+                          % (rospy.get_name(), self.logic.resume_after_s))
+
+    def _check_detector(self, _event):
+        last = self._last_detections_s
+        if last is None or time.monotonic() - last > self.detector_timeout_s:
+            rospy.logwarn_throttle(LOG_PERIOD_S * 2, "%s: no message on %s for %.0f s; is detectnet running?%s"
+                                   % (rospy.get_name(), self._sub.resolved_name, self.detector_timeout_s,
+                                      " Staying stopped." if self.logic.stopped else ""))
+
+
+def main():
+    rospy.init_node("line_follow_with_detection")
+    LineFollowWithDetection()
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
