@@ -1,0 +1,45 @@
+<launch>
+  <!-- Follow The Line (SPEC 5.4): camera -> line_follower -> /cmd_vel -> jetbot_controller.
+       On a JetBot:      roslaunch workshop line_follow.launch with_controller:=true
+       In the simulator: roslaunch workshop line_follow.launch sim:=true with_controller:=true world:=line_track_red line_color:=red
+       Watch http://<robot-ip>:8080/stream?topic=/line_follower/overlay_image -->
+  <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
+  <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
+  <arg name="world" default="line_track_yellow"/> <!-- sim world (sim_bot/worlds/<name>.yaml) -->
+  <arg name="camera_type" default="jetbot"/>
+  <arg name="line_color" default="yellow"/>       <!-- yellow | black | red | blue -->
+  <arg name="config" default="$(find workshop)/config/line_follow.yaml"/>
+  <arg name="web_video" default="true"/>          <!-- start web_video_server -->
+  <arg name="web_port" default="8080"/>
+  <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+
+  <group unless="$(arg sim)">
+    <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
+      <param name="camera_type" value="$(arg camera_type)"/>
+    </node>
+  </group>
+  <group if="$(arg sim)">
+    <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="world" value="$(arg world)"/>
+      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="plot" value="$(arg plot)"/>
+    </include>
+  </group>
+
+  <group if="$(arg web_video)">
+    <node pkg="web_video_server" type="web_video_server.py" name="web_video_server">
+      <param name="port" value="$(arg web_port)"/>
+    </node>
+  </group>
+
+  <node pkg="workshop" type="line_follow.py" name="line_follower" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="line_color" value="$(arg line_color)"/>
+  </node>
+
+  <group if="$(arg with_controller)">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+      <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
+    </node>
+  </group>
+</launch>

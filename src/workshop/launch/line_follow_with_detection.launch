@@ -1,0 +1,52 @@
+<launch>
+  <!-- Looking For Something On The Line (SPEC 5.5): follows the yellow line and stops when
+       detectnet sees the target class (target_id, 1 = person). ONE node drives cmd_vel: the
+       workshop's second line_follower node fighting over cmd_vel is gone.
+       On a JetBot:      roslaunch workshop line_follow_with_detection.launch with_controller:=true
+       In the simulator: roslaunch workshop line_follow_with_detection.launch sim:=true with_controller:=true
+       Watch http://<robot-ip>:8080/stream?topic=/detections/overlay
+         and http://<robot-ip>:8080/stream?topic=/line_follower/overlay_image -->
+  <arg name="with_controller" default="false"/>
+  <arg name="sim" default="false"/>
+  <arg name="world" default="line_track_person"/>
+  <arg name="camera_type" default="jetbot"/>
+  <arg name="target_id" default="1"/>
+  <arg name="resume_after_s" default="-1.0"/>     <!-- negative: stay stopped (workshop) -->
+  <arg name="config" default="$(find workshop)/config/line_follow_with_detection.yaml"/>
+  <arg name="web_video" default="true"/>
+  <arg name="web_port" default="8080"/>
+  <arg name="plot" default=""/>
+
+  <group unless="$(arg sim)">
+    <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
+      <param name="camera_type" value="$(arg camera_type)"/>
+    </node>
+  </group>
+  <group if="$(arg sim)">
+    <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="world" value="$(arg world)"/>
+      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>
+      <arg name="plot" value="$(arg plot)"/>
+    </include>
+  </group>
+
+  <group if="$(arg web_video)">
+    <node pkg="web_video_server" type="web_video_server.py" name="web_video_server">
+      <param name="port" value="$(arg web_port)"/>
+    </node>
+  </group>
+
+  <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen"/>
+
+  <node pkg="workshop" type="line_follow_with_detection.py" name="line_follow_with_detection" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="target_id" value="$(arg target_id)"/>
+    <param name="resume_after_s" value="$(arg resume_after_s)"/>
+  </node>
+
+  <group if="$(arg with_controller)">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+      <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
+    </node>
+  </group>
+</launch>
