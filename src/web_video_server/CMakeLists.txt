@@ -7,7 +7,10 @@ catkin_python_setup()
 catkin_package()
 
 # Every node script gets a devel/lib/web_video_server/ wrapper that runs the build's Python.
+# The node is called web_video_server without .py, like the C++ reference, so launch files say
+# pkg="web_video_server" type="web_video_server".
 file(GLOB _node_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.py)
+list(APPEND _node_scripts ${PROJECT_SOURCE_DIR}/scripts/web_video_server)
 if(_node_scripts)
   catkin_install_python(PROGRAMS ${_node_scripts} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
