@@ -1,0 +1,8 @@
+"""Follow-me with LiDAR fusion over MQTT (SPEC section 7), ROS-free logic.
+
+vision side:  tracker (stable person ids), gesture (arm widen/close x3), safety (collision and
+              target-switch checks), vision_rules (box -> command), vision (the whole pipeline)
+robot side:   lidar (scan sectors, front distance), follower (command state machine)
+both:         protocol (the JSON on robot/control), mqtt_link (reconnecting paho client),
+              csv_log (the CSV logs the plot tool reads)
+"""

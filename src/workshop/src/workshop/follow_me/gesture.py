@@ -1,0 +1,70 @@
+"""The activation / deactivation gesture: a person widens and closes their arms three times
+(SPEC 7.1), seen as oscillations of their bounding box's width.
+
+The signal is the box aspect ratio w/h rather than the raw width, so a person walking towards
+or away from the camera (both sides grow or shrink together) does not look like a gesture.
+The "narrow" reference is a low percentile of the recent aspect ratios (the person's arms are
+down most of the time). With hysteresis:
+    wide   when aspect >= widen_ratio  * reference
+    narrow when aspect <= narrow_ratio * reference
+one oscillation = narrow -> wide -> narrow, the wide phase lasting at most max_wide_s.
+`cycles` oscillations within window_s -> gesture. Times are in seconds (message stamps).
+"""
+import collections
+
+
+class GestureDetector(object):
+    """Counts width oscillations of one person's box; update() returns True once per gesture."""
+
+    def __init__(self, cycles=3, window_s=10.0, widen_ratio=1.25, narrow_ratio=1.10,
+                 max_wide_s=3.0, reference_percentile=20.0, min_samples=4):
+        if not 1.0 < narrow_ratio < widen_ratio:
+            raise ValueError("need 1 < narrow_ratio < widen_ratio")
+        self.cycles = int(cycles)
+        self.window_s = float(window_s)
+        self.widen_ratio = float(widen_ratio)
+        self.narrow_ratio = float(narrow_ratio)
+        self.max_wide_s = float(max_wide_s)
+        self.reference_percentile = float(reference_percentile)
+        self.min_samples = int(min_samples)
+        self.reset()
+
+    def reset(self):
+        self._samples = collections.deque()  # (t_s, aspect)
+        self._wide_since_s = None  # time the current wide phase began, None when narrow
+        self._cycle_times_s = collections.deque()
+
+    @property
+    def cycle_count(self):
+        """Oscillations completed inside the window so far."""
+        return len(self._cycle_times_s)
+
+    def _reference(self):
+        values = sorted(a for _, a in self._samples)
+        k = int(round(self.reference_percentile / 100.0 * (len(values) - 1)))
+        return values[k]
+
+    def update(self, t_s, width_px, height_px):
+        """Feed the box of one frame. True when this frame completes the gesture."""
+        if not (width_px > 0 and height_px > 0):
+            return False
+        aspect = float(width_px) / float(height_px)
+        self._samples.append((t_s, aspect))
+        while self._samples and self._samples[0][0] < t_s - self.window_s:
+            self._samples.popleft()
+        while self._cycle_times_s and self._cycle_times_s[0] < t_s - self.window_s:
+            self._cycle_times_s.popleft()
+        if len(self._samples) < self.min_samples:
+            return False
+        ratio = aspect / self._reference()
+        if self._wide_since_s is None:
+            if ratio >= self.widen_ratio:
+                self._wide_since_s = t_s
+        elif ratio <= self.narrow_ratio:
+            if t_s - self._wide_since_s <= self.max_wide_s:
+                self._cycle_times_s.append(t_s)
+            self._wide_since_s = None
+        if len(self._cycle_times_s) >= self.cycles:
+            self.reset()
+            return True
+        return False

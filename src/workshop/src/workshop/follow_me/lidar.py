@@ -1,0 +1,108 @@
+"""LiDAR sectors and the front distance (SPEC 7.2), ROS-free.
+
+SPEC angles are the thesis robot's scan angles, where 180 deg is straight ahead:
+|angle| > 160 -> front (40 deg wide), 60..160 -> the two sides (100 deg each), the 120 deg behind
+not scanned. Here every beam is first turned into a bearing from straight ahead (0 = ahead,
+positive = to the robot's left, REP 103), so the same sectors read:
+    front: |bearing| < front_half_angle_deg (20)
+    left:  front_half_angle_deg <= bearing <= laser_half_angle_deg (120)
+    right: the mirror image
+    beyond laser_half_angle_deg: ignored (the antenna blocks it on the robot)
+`scan_front_deg` is the scan angle that points straight ahead (0 for REP 103 scanners and the
+simulator, 180 on the thesis robot) and `scan_clockwise` flips the angle direction.
+
+A sector is blocked when more than `blocked_min_points` (10) valid beams fall inside its distance
+(lateral 0.3 m, front 0.5 m). NaN, inf, zero and out-of-range readings are not obstacles.
+"""
+import math
+
+import numpy as np
+
+
+class ScanSummary(object):
+    """Sector result of one scan. d_front_m is inf when nothing valid is in front."""
+
+    __slots__ = ("d_front_m", "front_blocked", "left_blocked", "right_blocked",
+                 "front_points", "left_points", "right_points", "valid_beams")
+
+    def __init__(self, d_front_m=float("inf"), front_blocked=False, left_blocked=False,
+                 right_blocked=False, front_points=0, left_points=0, right_points=0, valid_beams=0):
+        self.d_front_m = d_front_m
+        self.front_blocked = front_blocked
+        self.left_blocked = left_blocked
+        self.right_blocked = right_blocked
+        self.front_points = front_points
+        self.left_points = left_points
+        self.right_points = right_points
+        self.valid_beams = valid_beams
+
+    def __repr__(self):
+        return ("ScanSummary(d_front=%.2f m, blocked F/L/R=%d/%d/%d, points %d/%d/%d)" % (
+            self.d_front_m, self.front_blocked, self.left_blocked, self.right_blocked,
+            self.front_points, self.left_points, self.right_points))
+
+
+class LidarSectors(object):
+    """Turns a LaserScan's fields into a ScanSummary."""
+
+    def __init__(self, front_half_angle_deg=20.0, laser_half_angle_deg=120.0,
+                 front_obstacle_m=0.5, lateral_obstacle_m=0.3, blocked_min_points=10,
+                 scan_front_deg=0.0, scan_clockwise=False):
+        if not 0 < front_half_angle_deg < laser_half_angle_deg <= 180:
+            raise ValueError("need 0 < front_half_angle_deg < laser_half_angle_deg <= 180")
+        self.front_half_angle_deg = float(front_half_angle_deg)
+        self.laser_half_angle_deg = float(laser_half_angle_deg)
+        self.front_obstacle_m = float(front_obstacle_m)
+        self.lateral_obstacle_m = float(lateral_obstacle_m)
+        self.blocked_min_points = int(blocked_min_points)
+        self.scan_front_deg = float(scan_front_deg)
+        self.scan_clockwise = bool(scan_clockwise)
+
+    def bearings_deg(self, angle_min_rad, angle_increment_rad, count):
+        """Bearing of each beam from straight ahead, degrees in (-180, 180], left positive."""
+        scan_deg = np.degrees(angle_min_rad + angle_increment_rad * np.arange(count, dtype=float))
+        rel = scan_deg - self.scan_front_deg
+        if self.scan_clockwise:
+            rel = -rel
+        return (rel + 180.0) % 360.0 - 180.0
+
+    def summarize(self, ranges_m, angle_min_rad, angle_increment_rad, range_min_m=0.0,
+                  range_max_m=float("inf")):
+        """ScanSummary of one scan (ranges in metres, angles in radians as in LaserScan)."""
+        ranges = np.asarray(ranges_m, dtype=float).ravel()
+        if ranges.size == 0 or not math.isfinite(angle_min_rad) or not math.isfinite(angle_increment_rad):
+            return ScanSummary()
+        bearing = self.bearings_deg(angle_min_rad, angle_increment_rad, ranges.size)
+        lo = max(float(range_min_m), 1e-3) if math.isfinite(range_min_m) else 1e-3
+        hi = float(range_max_m) if math.isfinite(range_max_m) and range_max_m > 0 else np.inf
+        with np.errstate(invalid="ignore"):
+            valid = np.isfinite(ranges) & (ranges >= lo) & (ranges <= hi)
+        absb = np.abs(bearing)
+        front = valid & (absb < self.front_half_angle_deg)
+        side = valid & (absb >= self.front_half_angle_deg) & (absb <= self.laser_half_angle_deg)
+        left = side & (bearing > 0)
+        right = side & (bearing < 0)
+        front_points = int(np.count_nonzero(front & (ranges < self.front_obstacle_m)))
+        left_points = int(np.count_nonzero(left & (ranges < self.lateral_obstacle_m)))
+        right_points = int(np.count_nonzero(right & (ranges < self.lateral_obstacle_m)))
+        d_front = float(np.min(ranges[front])) if np.any(front) else float("inf")
+        return ScanSummary(
+            d_front_m=d_front,
+            front_blocked=front_points > self.blocked_min_points,
+            left_blocked=left_points > self.blocked_min_points,
+            right_blocked=right_points > self.blocked_min_points,
+            front_points=front_points, left_points=left_points, right_points=right_points,
+            valid_beams=int(np.count_nonzero(valid)))
+
+
+def forward_speed(d_front_m, linear_speed_mps=0.6, front_obstacle_m=0.5, front_clearance_m=1.8):
+    """Forward speed (m/s) for the front distance d_front_m (m): the full linear speed when the
+    front is clear beyond front_clearance_m, else scaled by
+    (d_front - front_obstacle) / (front_clearance - front_obstacle), never below 0.
+    NaN (no usable reading) gives 0; inf (nothing in range) gives the full speed."""
+    if math.isnan(d_front_m):
+        return 0.0
+    if d_front_m >= front_clearance_m:
+        return linear_speed_mps
+    scale = (d_front_m - front_obstacle_m) / (front_clearance_m - front_obstacle_m)
+    return linear_speed_mps * min(max(scale, 0.0), 1.0)
