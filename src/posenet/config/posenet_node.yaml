@@ -1,0 +1,12 @@
+# Parameters of posenet_ros_node.py (node posenet_node), loaded by launch/posenet.launch.
+model_name: movenet_multipose   # built-in model (file src/posenet/models/movenet_multipose.onnx)
+model_path: ""                  # your own model file instead (.onnx, or TorchScript .pt/.ts/.jit); "" = model_name
+threshold: 0.3                  # keypoint score 0..1 needed for a keypoint to be listed (present)
+person_threshold: 0.2           # person score 0..1 below which a MoveNet candidate is dropped
+overlay_flags: "links,keypoints"  # tokens: links, keypoints, boxes, none
+input_size: 256                 # px, long side of the network input for models with a dynamic size (multiple of 32)
+input_layout: nhwc              # nhwc (MoveNet, TF-style) or nchw (typical PyTorch export)
+input_dtype: auto               # auto (what the model declares; int32 for TorchScript), int32, uint8, float32
+threads: 2                      # CPU threads of the inference backend
+device: cpu                     # cpu or cuda (falls back to cpu when no GPU is available)
+backend: auto                   # auto (by file extension), onnxruntime or torch

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""posenet_ros_node.py (node name in launch files: posenet_node): 2D poses of the people the
+camera sees.
+
+Subscribes /camera/image_raw (sensor_msgs/Image); publishes /pose_estimations/info
+(posenet/Pose2DArray, one per processed frame, with the input header; empty arrays when nobody
+is seen or the frame cannot be read) and /pose_estimations/overlay (bgr8, keypoints and skeleton;
+rendered only while someone subscribes). Frames arriving while the network is busy are dropped
+(newest-only), so the output never lags behind the camera. Parameters: see config/posenet_node.yaml.
+"""
+import sys
+
+import rospy
+from sensor_msgs.msg import Image
+
+from morbot_common.frame_worker import NewestOnlyWorker
+from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.inference import ModelLoadError
+from morbot_common.ros_params import get_param
+from posenet.estimator import DEFAULT_MODEL, PoseEstimator
+from posenet.keypoints import KEYPOINT_NAMES
+from posenet.messages import people_to_msg
+from posenet.msg import Pose2DArray
+from posenet.overlay import DEFAULT_OVERLAY_FLAGS, draw_overlay, parse_overlay_flags
+
+LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
+STATS_PERIOD_S = 30.0  # how often the frame rate is logged
+
+
+class PoseNetNode:
+    def __init__(self):
+        model_name = get_param("~model_name", DEFAULT_MODEL, str)
+        model_path = get_param("~model_path", "", str)
+        self.threshold = get_param("~threshold", 0.3, float, 0.0, 1.0)
+        person_threshold = get_param("~person_threshold", 0.2, float, 0.0, 1.0)
+        flags_text = get_param("~overlay_flags", DEFAULT_OVERLAY_FLAGS, str)
+        self.flags, unknown = parse_overlay_flags(flags_text)
+        if unknown:
+            rospy.logwarn("posenet: unknown overlay_flags token(s) %s (known: links, keypoints, "
+                          "boxes, none)", ", ".join(unknown))
+        if not self.flags:
+            self.flags, _ = parse_overlay_flags(DEFAULT_OVERLAY_FLAGS)
+        try:
+            self.estimator = PoseEstimator.from_params(
+                model_name=model_name, model_path=model_path,
+                threads=get_param("~threads", 2, int, 1, 64),
+                device=get_param("~device", "cpu", str),
+                backend=get_param("~backend", "auto", str),
+                threshold=self.threshold, person_threshold=person_threshold,
+                input_size_px=get_param("~input_size", 256, int, 32, 2048),
+                input_layout=get_param("~input_layout", "nhwc", str),
+                input_dtype=get_param("~input_dtype", "auto", str))
+        except (ModelLoadError, ValueError) as exc:
+            rospy.logfatal("posenet: cannot load the pose model: %s", exc)
+            raise SystemExit(1)
+        model = self.estimator.model
+        rospy.loginfo("posenet: %s (%s), keypoint threshold %.2f, overlay %s", model.path,
+                      model.backend, self.threshold, ",".join(sorted(self.flags)))
+        # Like the reference nodes put their class labels on the parameter server.
+        rospy.set_param("~keypoint_names", list(KEYPOINT_NAMES))
+
+        self.info_pub = rospy.Publisher("/pose_estimations/info", Pose2DArray, queue_size=2)
+        self.overlay_pub = rospy.Publisher("/pose_estimations/overlay", Image, queue_size=1)
+        self.worker = NewestOnlyWorker(self.process, name="posenet", on_error=self.on_error)
+        self._stats_last = (rospy.get_time(), 0)
+        self.sub = rospy.Subscriber("/camera/image_raw", Image, self.worker.submit,
+                                    queue_size=1, buff_size=2 ** 24)
+
+    def process(self, msg):
+        """Worker thread: one frame in, one Pose2DArray out."""
+        try:
+            bgr = image_to_bgr(msg)
+        except (UnsupportedEncoding, BadImage) as exc:
+            rospy.logwarn_throttle(LOG_PERIOD_S, "posenet: skipping frame: %s" % exc)
+            self.info_pub.publish(people_to_msg([], self.threshold, msg.header))
+            return
+        try:
+            people = self.estimator.estimate(bgr)
+        except Exception as exc:  # a model that fails on one frame must not stop the node
+            rospy.logerr_throttle(LOG_PERIOD_S, "posenet: the model failed on a %dx%d frame: %s: %s"
+                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            people = []
+        self.info_pub.publish(people_to_msg(people, self.threshold, msg.header))
+        if self.overlay_pub.get_num_connections() > 0:
+            overlay = draw_overlay(bgr, people, self.threshold, self.flags)
+            self.overlay_pub.publish(array_to_image(overlay, stamp=msg.header.stamp,
+                                                    frame_id=msg.header.frame_id))
+        self._log_stats()
+
+    def on_error(self, exc):
+        """An exception in the worker (e.g. the model failed on a frame): log it, throttled."""
+        rospy.logerr_throttle(LOG_PERIOD_S, "posenet: frame failed: %s: %s" % (type(exc).__name__, exc))
+
+    def _log_stats(self):
+        now = rospy.get_time()
+        last_t, last_n = self._stats_last
+        if now - last_t >= STATS_PERIOD_S:
+            n = self.worker.processed
+            rospy.loginfo("posenet: %.1f frames/s processed, %d dropped so far",
+                          (n - last_n) / max(now - last_t, 1e-6), self.worker.dropped)
+            self._stats_last = (now, n)
+
+    def shutdown(self):
+        self.sub.unregister()
+        self.worker.stop()
+
+
+def main():
+    rospy.init_node("posenet_node")
+    try:
+        node = PoseNetNode()
+    except SystemExit as exc:
+        return int(exc.code or 1)
+    rospy.on_shutdown(node.shutdown)
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
