@@ -10,7 +10,8 @@
   <arg name="line_color" default="yellow"/>       <!-- yellow | black | red | blue -->
   <arg name="config" default="$(find workshop)/config/line_follow.yaml"/>
   <arg name="web_video" default="true"/>          <!-- start web_video_server -->
-  <arg name="web_port" default="8080"/>
+  <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
+  <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
 
   <group unless="$(arg sim)">
@@ -27,8 +28,9 @@
   </group>
 
   <group if="$(arg web_video)">
-    <node pkg="web_video_server" type="web_video_server.py" name="web_video_server">
+    <node pkg="web_video_server" type="web_video_server" name="web_video_server">
       <param name="port" value="$(arg web_port)"/>
+      <param name="address" value="$(arg web_address)"/>
     </node>
   </group>
 

@@ -14,7 +14,8 @@
   <arg name="resume_after_s" default="-1.0"/>     <!-- negative: stay stopped (workshop) -->
   <arg name="config" default="$(find workshop)/config/line_follow_with_detection.yaml"/>
   <arg name="web_video" default="true"/>
-  <arg name="web_port" default="8080"/>
+  <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
+  <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>
 
   <group unless="$(arg sim)">
@@ -31,8 +32,9 @@
   </group>
 
   <group if="$(arg web_video)">
-    <node pkg="web_video_server" type="web_video_server.py" name="web_video_server">
+    <node pkg="web_video_server" type="web_video_server" name="web_video_server">
       <param name="port" value="$(arg web_port)"/>
+      <param name="address" value="$(arg web_address)"/>
     </node>
   </group>
 
