@@ -40,7 +40,7 @@ def unsent_bytes(sock):
 class ServerConfig:
     """Tunables of the HTTP side; times in seconds, sizes in bytes."""
 
-    def __init__(self, snapshot_timeout_s=5.0, send_timeout_s=15.0, max_unsent_bytes=65536,
+    def __init__(self, snapshot_timeout_s=5.0, send_timeout_s=15.0, max_unsent_bytes=32768,
                  drain_poll_s=0.005, keepalive_s=1.0, title="web_video_server"):
         self.snapshot_timeout_s = snapshot_timeout_s
         self.send_timeout_s = send_timeout_s

@@ -1,0 +1,179 @@
+"""web_video_server.streams: query options, JPEG rendering, and one encode per stream key."""
+import threading
+import time
+
+import cv2
+import numpy as np
+import pytest
+
+from morbot_common.image_codec import array_to_image
+from web_video_server.streams import BadRequest, StreamHub, StreamOptions, render_jpeg
+
+
+def quadrants(w=160, h=120):
+    img = np.zeros((h, w, 3), np.uint8)
+    img[:h // 2, :w // 2] = (0, 0, 255)
+    img[:h // 2, w // 2:] = (0, 255, 0)
+    img[h // 2:, :w // 2] = (255, 0, 0)
+    img[h // 2:, w // 2:] = (255, 255, 255)
+    return img
+
+
+class LocalTopics:
+    """Stands in for the ROS graph: subscribe/unsubscribe record what the hub asks for, and
+    publish() delivers a real sensor_msgs/Image to the subscribed callbacks."""
+
+    def __init__(self):
+        self.callbacks = {}
+        self.subscribe_calls = []
+        self.unsubscribe_calls = []
+
+    def subscribe(self, topic, callback):
+        self.subscribe_calls.append(topic)
+        self.callbacks[topic] = callback
+        return topic
+
+    def unsubscribe(self, handle):
+        self.unsubscribe_calls.append(handle)
+        self.callbacks.pop(handle, None)
+
+    def publish(self, topic, msg):
+        if topic in self.callbacks:
+            self.callbacks[topic](msg)
+
+
+def options(**query):
+    return StreamOptions.from_query({k: [str(v)] for k, v in query.items()})
+
+
+def decode(jpeg):
+    return cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+
+
+def test_query_defaults_are_those_of_the_reference_server():
+    o = options()
+    assert (o.quality, o.width, o.height, o.invert) == (95, -1, -1, False)
+    o = options(quality=50, width=320, height=240, invert="")
+    assert (o.quality, o.width, o.height, o.invert) == (50, 320, 240, True)
+    assert options(invert="false").invert is False and options(invert=1).invert is True
+    assert options(width=-1, height=0).key == (95, -1, -1, False)
+
+
+@pytest.mark.parametrize("query", [dict(quality="high"), dict(quality=0), dict(quality=101),
+                                   dict(width="nan"), dict(width=100000), dict(height=-5)])
+def test_unusable_query_values_are_bad_requests(query):
+    with pytest.raises(BadRequest):
+        options(**query)
+
+
+def test_render_resizes_rotates_and_sets_quality():
+    img = quadrants(160, 120)
+    out = decode(render_jpeg(img, options()))
+    assert out.shape == (120, 160, 3)
+    assert np.abs(out.astype(int) - img).mean() < 3.0
+    small = decode(render_jpeg(img, options(width=80, height=40)))
+    assert small.shape == (40, 80, 3)
+    only_w = decode(render_jpeg(img, options(width=80)))
+    assert only_w.shape == (120, 80, 3)  # -1 keeps the source height, like the reference
+    inverted = decode(render_jpeg(img, options(invert="")))
+    assert np.abs(inverted[10, 10].astype(int) - (255, 255, 255)).max() < 20  # white moved top-left
+    assert np.abs(inverted[110, 150].astype(int) - (0, 0, 255)).max() < 20  # red moved bottom-right
+    noise = np.random.default_rng(0).integers(0, 255, (120, 160, 3), dtype=np.uint8)
+    assert len(render_jpeg(noise, options(quality=20))) < 0.5 * len(render_jpeg(noise, options(quality=95)))
+
+
+def wait_until(predicate, timeout_s=3.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.005)
+    return predicate()
+
+
+def test_four_clients_of_one_stream_share_one_subscription_and_one_encode_per_frame():
+    bus = LocalTopics()
+    hub = StreamHub(bus.subscribe, bus.unsubscribe, linger_s=0.0)
+    assert bus.subscribe_calls == []  # nothing is subscribed before someone asks
+    streams = [hub.acquire("/cam", options(quality=80)) for _ in range(4)]
+    assert len(set(map(id, streams))) == 1 and bus.subscribe_calls == ["/cam"]
+    for i in range(10):
+        bus.publish("/cam", array_to_image(np.full((48, 64, 3), 20 * i, np.uint8)))
+        assert wait_until(lambda: streams[0].seq == i + 1)
+    assert hub.encodes == 10
+    jpeg, seq, _ = streams[2].wait_newer(0, 0.1)
+    assert seq == 10 and abs(decode(jpeg).mean() - 180) < 3
+    # A second size of the same topic: its own encode, still one subscription.
+    other = hub.acquire("/cam", options(quality=80, width=32, height=24))
+    assert wait_until(lambda: other.seq == 1)  # starts from the newest frame at once
+    bus.publish("/cam", array_to_image(np.full((48, 64, 3), 99, np.uint8)))
+    assert wait_until(lambda: other.seq == 2 and streams[0].seq == 11)
+    assert hub.encodes == 10 + 1 + 2 and bus.subscribe_calls == ["/cam"]
+    assert decode(other.wait_newer(1, 0.1)[0]).shape == (24, 32, 3)
+    hub.close()
+
+
+def test_nothing_is_encoded_while_nobody_watches_and_the_topic_is_dropped_after_linger():
+    bus = LocalTopics()
+    hub = StreamHub(bus.subscribe, bus.unsubscribe, linger_s=0.3)
+    stream = hub.acquire("/cam", options())
+    bus.publish("/cam", array_to_image(quadrants()))
+    assert wait_until(lambda: hub.encodes == 1)
+    hub.release(stream)
+    for _ in range(5):
+        bus.publish("/cam", array_to_image(quadrants()))
+    time.sleep(0.1)
+    assert hub.encodes == 1 and hub.received == 6
+    assert bus.unsubscribe_calls == []  # still lingering: a snapshot poll would not resubscribe
+    time.sleep(0.3)
+    hub.reap()
+    assert bus.unsubscribe_calls == ["/cam"] and hub.subscribed_topics() == []
+    stream = hub.acquire("/cam", options())  # coming back subscribes again
+    assert bus.subscribe_calls == ["/cam", "/cam"]
+    hub.release(stream)
+    hub.close()
+
+
+def test_a_client_waiting_before_the_topic_exists_gets_the_first_frame():
+    bus = LocalTopics()
+    hub = StreamHub(bus.subscribe, bus.unsubscribe)
+    stream = hub.acquire("/late", options())
+    got = {}
+
+    def client():
+        got["frame"] = stream.wait_newer(0, 5.0)
+        got["t"] = time.monotonic()
+
+    thread = threading.Thread(target=client)
+    thread.start()
+    time.sleep(0.3)
+    assert "frame" not in got
+    t_publish = time.monotonic()
+    bus.publish("/late", array_to_image(quadrants()))
+    thread.join(5.0)
+    assert got["frame"][0] is not None and got["t"] - t_publish < 0.5
+    hub.close()
+
+
+def test_mono8_and_rgb8_topics_stream_and_bad_encodings_are_reported_not_fatal():
+    bus = LocalTopics()
+    logs = []
+    hub = StreamHub(bus.subscribe, bus.unsubscribe, log=lambda lvl, txt: logs.append((lvl, txt)))
+    stream = hub.acquire("/mask", options())
+    mask = np.zeros((40, 60), np.uint8)
+    mask[:, 30:] = 255
+    bus.publish("/mask", array_to_image(mask))
+    assert wait_until(lambda: stream.seq == 1)
+    out = decode(stream.wait_newer(0, 0.1)[0])
+    assert out[20, 10].max() < 10 and out[20, 50].min() > 245
+    bad = array_to_image(np.zeros((4, 4, 3), np.uint8))
+    bad.encoding = "32FC1"
+    bus.publish("/mask", bad)
+    assert wait_until(lambda: len(logs) == 1)
+    assert logs[0][0] == "warn" and "32FC1" in logs[0][1]
+    rgb = array_to_image(quadrants()[:, :, ::-1].copy(), encoding="rgb8")
+    bus.publish("/mask", rgb)
+    assert wait_until(lambda: stream.seq == 2)
+    out = decode(stream.wait_newer(1, 0.1)[0])
+    assert np.abs(out[30, 40].astype(int) - (0, 0, 255)).max() < 20  # still red after rgb->bgr
+    hub.close()
