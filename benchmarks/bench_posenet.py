@@ -1,0 +1,206 @@
+#!/usr/bin/env python3
+"""Benchmark of posenet (posenet_ros_node.py with the shipped MoveNet MultiPose ONNX model).
+
+1. In process, 640x480 frames (skimage's astronaut pasted into a camera-sized frame):
+   bare model = model.run() on a ready network input (256x192 int32);
+   node pipeline = sensor_msgs/Image decode + letterbox + model + decoding + Pose2DArray filling
+   and serialisation, i.e. everything the node does per frame except the optional overlay.
+   Bare and pipeline runs are interleaved so both see the same machine load; figures: medians,
+   pipeline throughput (goal >= 25 fps) and overhead = pipeline median / bare median
+   (goal <= 1.15). The overlay drawing is timed separately (only done for a subscriber).
+2. Through a real roscore and the real node: frames published at 30 Hz for --seconds; output
+   rate of /pose_estimations/info, frames dropped (newest-only), and camera stamp -> info
+   receive latency p50 / p95.
+
+Run: source tools/env.sh && python3 benchmarks/bench_posenet.py [--frames 100] [--seconds 10]
+"""
+import argparse
+import io
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import cv2
+import numpy as np
+import skimage.data
+
+W, H = 640, 480
+GOAL_FPS = 25.0
+GOAL_OVERHEAD = 1.15
+
+
+def camera_frame(offset_x_px=140):
+    photo = cv2.resize(skimage.data.astronaut()[:, :, ::-1], None, fx=0.8, fy=0.8,
+                       interpolation=cv2.INTER_AREA)
+    frame = np.full((H, W, 3), 90, np.uint8)
+    frame[30:30 + photo.shape[0], offset_x_px:offset_x_px + photo.shape[1]] = photo[:H - 30]
+    return frame
+
+
+def median(values):
+    return float(np.median(values))
+
+
+def percentile(values, q):
+    return float(np.percentile(values, q))
+
+
+def bench_in_process(frames, threads):
+    from morbot_common.image_codec import array_to_image, image_to_bgr
+    from posenet.estimator import PoseEstimator
+    from posenet.messages import people_to_msg
+    from posenet.overlay import draw_overlay
+
+    est = PoseEstimator.from_params(threads=threads)
+    msg_in = array_to_image(camera_frame())
+    blob, _, _ = est.preprocess(image_to_bgr(msg_in))
+    for _ in range(5):  # warm-up: onnxruntime allocates on the first runs
+        est.model.run(blob)
+        est.estimate(image_to_bgr(msg_in))
+    bare, full, overlay = [], [], []
+    people = []
+    for _ in range(frames):
+        t0 = time.perf_counter()
+        est.model.run(blob)
+        t1 = time.perf_counter()
+        bgr = image_to_bgr(msg_in)
+        people = est.estimate(bgr)
+        out = people_to_msg(people, est.threshold)
+        out.serialize(io.BytesIO())
+        t2 = time.perf_counter()
+        draw_overlay(bgr, people, est.threshold, {"links", "keypoints"})
+        t3 = time.perf_counter()
+        bare.append(t1 - t0)
+        full.append(t2 - t1)
+        overlay.append(t3 - t2)
+    m_bare, m_full = median(bare), median(full)
+    fps = 1.0 / m_full
+    ratio = m_full / m_bare
+    print("model input %dx%d, %d threads, %d frames, %d person(s) found"
+          % (est.last_net_size_wh[0], est.last_net_size_wh[1], threads, frames, len(people)))
+    print("bare model: median %.1f ms, p95 %.1f ms" % (1e3 * m_bare, 1e3 * percentile(bare, 95)))
+    print("node pipeline (decode+letterbox+model+decode+Pose2DArray): median %.1f ms, p95 %.1f ms"
+          % (1e3 * m_full, 1e3 * percentile(full, 95)))
+    print("throughput %.1f fps (goal >= %.0f): %s" % (fps, GOAL_FPS, "ok" if fps >= GOAL_FPS else "MISSED"))
+    print("overhead %.3fx the bare model (goal <= %.2f): %s"
+          % (ratio, GOAL_OVERHEAD, "ok" if ratio <= GOAL_OVERHEAD else "MISSED"))
+    print("overlay drawing (only when subscribed): median %.2f ms" % (1e3 * median(overlay)))
+    return fps, ratio
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def kill_group(proc):
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=3)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def bench_node(seconds):
+    port = free_port()
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
+    env["ROS_IP"] = "127.0.0.1"
+    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_posenet_ros_home_")
+    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    procs = []
+    try:
+        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        import rosgraph
+        deadline = time.time() + 20
+        while not rosgraph.is_master_online() and time.time() < deadline:
+            time.sleep(0.2)
+        if not rosgraph.is_master_online():
+            print("node: roscore did not come up; skipped")
+            return None
+        procs.append(subprocess.Popen(["rosrun", "posenet", "posenet_ros_node.py", "__name:=posenet_node"],
+                                      env=env, start_new_session=True,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        import rospy
+        from sensor_msgs.msg import Image
+        from morbot_common.image_codec import array_to_image
+        from posenet.msg import Pose2DArray
+
+        rospy.init_node("bench_posenet", anonymous=True, disable_signals=True)
+        pub = rospy.Publisher("/camera/image_raw", Image, queue_size=1)
+        latencies, with_face = [], [0]
+
+        def on_info(msg):
+            latencies.append(rospy.get_rostime().to_sec() - msg.header.stamp.to_sec())
+            if "nose" in msg.keypoint_names:
+                with_face[0] += 1
+
+        rospy.Subscriber("/pose_estimations/info", Pose2DArray, on_info, queue_size=100)
+        frames = [array_to_image(camera_frame(x)) for x in (100, 140, 180)]
+        deadline = time.time() + 60
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+        # The node loads its model after connecting; give it frames until it answers.
+        deadline = time.time() + 30
+        while not latencies and time.time() < deadline:
+            m = frames[0]
+            m.header.stamp = rospy.get_rostime()
+            pub.publish(m)
+            time.sleep(0.1)
+        time.sleep(0.5)
+        del latencies[:]
+        with_face[0] = 0
+        sent = 0
+        t_start = time.time()
+        next_t = t_start
+        while time.time() - t_start < seconds:
+            m = frames[sent % len(frames)]
+            m.header.stamp = rospy.get_rostime()
+            pub.publish(m)
+            sent += 1
+            next_t += 1.0 / 30.0
+            time.sleep(max(0.0, next_t - time.time()))
+        elapsed = time.time() - t_start
+        time.sleep(0.5)
+        if not latencies:
+            print("node: no /pose_estimations/info received")
+            return None
+        rate = len(latencies) / elapsed
+        print("node through roscore: %d frames sent at 30 Hz in %.1f s, %d Pose2DArray (%.1f/s, "
+              "%d with the face), %d frames dropped (newest-only)"
+              % (sent, elapsed, len(latencies), rate, with_face[0], sent - len(latencies)))
+        print("camera stamp -> /pose_estimations/info latency: p50 %.1f ms, p95 %.1f ms"
+              % (1e3 * percentile(latencies, 50), 1e3 * percentile(latencies, 95)))
+        return rate
+    finally:
+        for p in reversed(procs):
+            kill_group(p)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=100)
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--no-node", action="store_true", help="skip the roscore part")
+    args = ap.parse_args()
+    cv2.setNumThreads(1)
+    bench_in_process(args.frames, args.threads)
+    if not args.no_node:
+        bench_node(args.seconds)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
