@@ -37,3 +37,15 @@ def motors_to_body_velocity(left, right, max_wheel_speed_mps=JETBOT_MAX_WHEEL_SP
     v_left = left * max_wheel_speed_mps
     v_right = right * max_wheel_speed_mps
     return (v_left + v_right) / 2.0, (v_right - v_left) / wheel_separation_m
+
+
+def apply_trim(left, right, left_trim=1.0, right_trim=1.0, max_motor=1.0):
+    """Per-side calibration after the mixing: (left, right) -> values for the motor driver.
+
+    left/right: mixed motor values in [-1, 1]. left_trim/right_trim: gain per side (e.g. 0.95 on
+    the side whose motor is stronger, so a straight command drives straight). max_motor: the
+    value sent for a full-scale command, in (0, 1]; it scales rather than clips, so a turn keeps
+    its shape at a reduced top speed. The result is clamped to [-max_motor, max_motor].
+    """
+    return (clamp(left * left_trim * max_motor, -max_motor, max_motor),
+            clamp(right * right_trim * max_motor, -max_motor, max_motor))
