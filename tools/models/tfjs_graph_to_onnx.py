@@ -13,7 +13,8 @@ Steps:
      _FusedConv2D / FusedDepthwiseConv2dNative / _FusedMatMul -> Conv2D | DepthwiseConv2dNative |
      MatMul, then BiasAdd, then the activation (Relu, Relu6, Elu, Sigmoid, Tanh, LeakyRelu, Prelu).
   3. The GraphDef is checked by running it in TensorFlow, converted with tf2onnx (opset 13), the
-     inputs/outputs renamed, and the ONNX model is run with onnxruntime if available (else
+     inputs/outputs renamed, internal names made positional (so the file is byte-reproducible),
+     and the ONNX model is run with onnxruntime if available (else
      onnx.reference is skipped) against TensorFlow on a random input; the largest difference is
      printed.
 
@@ -177,6 +178,44 @@ def build_graph_def(model_json_path):
     return model, graph_def
 
 
+def canonicalize_names(onnx_model):
+    """Renames nodes and internal tensors by their position in the graph, in place.
+
+    tf2onnx names the constants it creates or deduplicates after whichever twin it met first,
+    and that order changes from run to run; with positional names two conversions of the same
+    model give byte-identical files, so the committed checksum can be reproduced.
+    """
+    graph = onnx_model.graph
+    keep = {v.name for v in graph.input} | {v.name for v in graph.output}
+    mapping = {}
+
+    def rename(name):
+        if not name or name in keep:
+            return name
+        if name not in mapping:
+            mapping[name] = "t%d" % len(mapping)
+        return mapping[name]
+
+    init_by_name = {t.name: t for t in graph.initializer}
+    for i, node in enumerate(graph.node):
+        node.name = "%s_%d" % (node.op_type, i)
+        for j, name in enumerate(node.input):
+            node.input[j] = rename(name)
+        for j, name in enumerate(node.output):
+            node.output[j] = rename(name)
+    inits = []
+    for name, tensor in init_by_name.items():
+        tensor.name = rename(name)
+        inits.append(tensor)
+    inits.sort(key=lambda t: int(t.name[1:]) if t.name.startswith("t") and t.name[1:].isdigit() else -1)
+    del graph.initializer[:]
+    graph.initializer.extend(inits)
+    del graph.value_info[:]
+    onnx_model.doc_string = ""
+    graph.doc_string = ""  # tf2onnx writes the temp path of the GraphDef here
+    return len(mapping)
+
+
 def signature_names(model, kind):
     return [spec["name"] for spec in model.get("signature", {}).get(kind, {}).values()]
 
@@ -233,7 +272,12 @@ def main(argv=None):
 
     import onnx
     onnx_model = onnx.load(args.out_onnx)
+    renamed = canonicalize_names(onnx_model)
+    onnx_model.graph.doc_string = "converted from TF.js %s by tools/models/tfjs_graph_to_onnx.py" % (
+        os.path.basename(args.model_json))
     onnx.checker.check_model(onnx_model)
+    onnx.save(onnx_model, args.out_onnx)
+    print("canonical names given to %d tensors" % renamed)
     in_names = [i.name for i in onnx_model.graph.input]
     out_names = [o.name for o in onnx_model.graph.output]
     try:
