@@ -1,0 +1,25 @@
+<launch>
+  <!-- sim_bot: the headless simulator. Every arg is documented in src/sim_bot/README.md. -->
+  <arg name="world" default="empty_room"/>        <!-- name in sim_bot/worlds/ or a path -->
+  <arg name="robot" default=""/>                  <!-- jetbot | mecanum; empty = the world's -->
+  <arg name="x" default=""/>                      <!-- start pose (m, m, rad); empty = the world's -->
+  <arg name="y" default=""/>
+  <arg name="yaw" default=""/>
+  <arg name="cmd_vel_topic" default="/cmd_vel"/>
+  <arg name="camera_rate" default="30"/>          <!-- Hz -->
+  <arg name="plot" default=""/>                   <!-- PNG path written at shutdown; empty = none -->
+  <arg name="cmd_timeout" default="0.5"/>         <!-- s; older commands count as zero -->
+  <arg name="output" default="log"/>
+  <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="false">
+    <rosparam command="load" file="$(find sim_bot)/config/sim_bot.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="robot" value="$(arg robot)"/>
+    <param name="x" value="$(arg x)"/>
+    <param name="y" value="$(arg y)"/>
+    <param name="yaw" value="$(arg yaw)"/>
+    <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
+    <param name="plot" value="$(arg plot)"/>
+    <param name="cmd_timeout" value="$(arg cmd_timeout)"/>
+  </node>
+</launch>

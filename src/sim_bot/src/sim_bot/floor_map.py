@@ -1,0 +1,72 @@
+"""The floor as a top-down raster: colour regions, texture, painted lines (ROS-free).
+
+The camera renders the floor by warping this raster into the image with the ground-plane
+homography; the trajectory plot uses it as its background map.
+
+Raster convention: pixel (col j, row i) -- integer coordinates at pixel centres, as OpenCV uses
+them -- shows the world point x = x_min + j * res_m, y = y_max - i * res_m (north is up).
+"""
+import math
+
+import cv2
+import numpy as np
+
+from .assets import load_texture
+
+MAX_RASTER_PX = 4096      # per side; a bigger world gets a coarser raster
+
+
+def _textured(color_bgr, texture, contrast, shape, tile_px):
+    """An image of `shape` (h, w) filled with color_bgr modulated by a tiled texture."""
+    base = np.empty(shape + (3,), dtype=np.float32)
+    base[:] = np.asarray(color_bgr, dtype=np.float32)
+    tex = load_texture(texture)
+    if tex is not None and contrast > 0:
+        tile = cv2.resize(tex, (tile_px, tile_px), interpolation=cv2.INTER_AREA)
+        reps = (int(math.ceil(shape[0] / tile_px)), int(math.ceil(shape[1] / tile_px)))
+        tiled = np.tile(tile, reps)[:shape[0], :shape[1]]
+        base *= (1.0 + contrast * np.clip(tiled, -3.0, 3.0))[:, :, None]
+    return np.clip(base, 0, 255).astype(np.uint8)
+
+
+class FloorMap:
+    """The rendered floor of a world: `image` (BGR), `res_m` per pixel, `x_min`, `y_max`."""
+
+    def __init__(self, world):
+        x0, y0, x1, y1 = world.bounds
+        res = world.floor_resolution_m
+        res = max(res, (x1 - x0) / (MAX_RASTER_PX - 1), (y1 - y0) / (MAX_RASTER_PX - 1))
+        self.res_m = res
+        self.x_min, self.y_max = x0, y1
+        w = int(math.floor((x1 - x0) / res)) + 1
+        h = int(math.floor((y1 - y0) / res)) + 1
+        tile_px = max(8, int(round(world.floor_texture_tile_m / res)))
+        lava_default = (40, 70, 210)
+        outside = world.floor_bgr if world.floor_kind == "floor" else lava_default
+        self.outside_bgr = tuple(int(c) for c in outside)
+        self.image = _textured(outside, world.floor_texture, world.floor_texture_contrast,
+                               (h, w), tile_px)
+        for region in world.regions:
+            mask = np.zeros((h, w), dtype=np.uint8)
+            cv2.fillPoly(mask, [self.to_pixels(region.polygon, shift=4)], 255, cv2.LINE_AA, shift=4)
+            layer = _textured(region.color_bgr, region.texture, region.texture_contrast,
+                              (h, w), tile_px)
+            alpha = (mask.astype(np.float32) / 255.0)[:, :, None]
+            self.image = (self.image * (1.0 - alpha) + layer * alpha).astype(np.uint8)
+        for line in world.lines:
+            thickness = max(1, int(round(line.width_m / res)))
+            cv2.polylines(self.image, [self.to_pixels(line.points, shift=4)], False,
+                          tuple(int(c) for c in line.color_bgr), thickness, cv2.LINE_AA, shift=4)
+
+    def to_pixels(self, points_m, shift=0):
+        """World points (N, 2) in m -> raster pixel coordinates as int32, scaled by 2**shift."""
+        pts = np.asarray(points_m, dtype=float)
+        cols = (pts[:, 0] - self.x_min) / self.res_m
+        rows = (self.y_max - pts[:, 1]) / self.res_m
+        return np.round(np.stack([cols, rows], axis=1) * (1 << shift)).astype(np.int32)
+
+    def raster_to_world(self):
+        """3x3 matrix mapping raster pixel (col, row, 1) to world (x, y, 1)."""
+        return np.array([[self.res_m, 0.0, self.x_min],
+                         [0.0, -self.res_m, self.y_max],
+                         [0.0, 0.0, 1.0]])
