@@ -1,0 +1,41 @@
+# segnet_node parameters (loaded by segnet/launch/segnet.launch and the scenario launch files).
+# method: appearance (default, no network needed) | network (a segmentation network file).
+method: appearance
+model_path: ""                # network: an .onnx or TorchScript (.pt/.ts) file
+overlay_alpha: 0.45           # tint strength of the floor in /segnet_estimations/overlay (0..1)
+
+# --- appearance method: learns the floor from the reference region in front of the robot ---
+work_width_px: 160            # working resolution (px wide); lower = faster, coarser edges
+blur_px: 3                    # Gaussian blur at the working resolution (1 = none)
+ref_width_frac: 0.4           # reference region width, fraction of the image width (centred)
+ref_height_frac: 0.12         # reference region height above the bottom, fraction of the height
+ref_bottom_offset_frac: 0.0   # rows skipped at the bottom (e.g. the robot's own bumper in view)
+grow_lightness_step: 9.0      # largest lightness jump between neighbouring floor pixels (Lab units, 0 = no growing)
+grow_chroma_step: 4.0         # largest chroma (a, b) jump between neighbouring floor pixels
+shadow_tolerance: 0.7         # relative darkening still counted as floor (shadows), 0..0.9
+highlight_tolerance: 0.15     # relative brightening still counted as floor (light spots), 0..1
+chroma_tolerance_bins: 1.5    # how far the floor's tint may drift (histogram bins of 8 Lab units)
+hist_blur_bins: 0.8           # smoothing of the floor histogram along lightness and texture
+min_likelihood: 0.05          # a pixel is floor candidate above this share of the model's peak...
+sensitivity: 0.97             # ...or when as likely as this share of the reference pixels (higher = more floor)
+texture_bins: 2               # texture (local gradient) bins in the model (1 = colour only)
+texture_max: 48.0             # gradient (Lab L units/px) of the last texture bin
+model_rate: 0.1               # how fast the floor model follows slow changes (per frame, 0..1)
+min_reference_agreement: 0.6  # share of the reference region that must still look like floor
+relearn_after_frames: 30      # frames of a persistent new look before it is learned as the floor
+top_band_frac: 0.08           # the top band of the image (above the horizon for a camera tilted down)...
+max_top_band_floor_frac: 0.5  # ...may hold at most this share of "floor" (more: a wall up close). 1 = off
+smoothing_alpha: 0.6          # temporal smoothing, weight of the newest frame (1 = none)
+morph_kernel_px: 3            # opening/closing kernel at the working resolution (1 = none)
+min_floor_fraction: 0.002     # a floor region smaller than this share of the image counts as none
+
+# --- network method (used when method: network) ---
+input_width: 512              # network input size in pixels (the reference segNet SUN model: 512x400)
+input_height: 400
+mean: [0.485, 0.456, 0.406]   # per-channel normalisation, RGB, 0..1 units (ImageNet)
+std: [0.229, 0.224, 0.225]
+input_bgr: false              # true: feed BGR (network trained on OpenCV frames)
+floor_class_id: 2             # SUN RGB-D: 2 = floor
+single_channel_threshold: 0.5 # a 1-channel output: floor at or above this value
+threads: 2                    # CPU threads of the inference backend
+device: cpu                   # cpu | cuda (TorchScript on a Jetson or a GPU PC)

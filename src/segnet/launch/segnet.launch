@@ -1,0 +1,13 @@
+<launch>
+  <!-- segnet_node alone: floor segmentation of /camera/image_raw.
+       roslaunch segnet segnet.launch                      (appearance-based, no network)
+       roslaunch segnet segnet.launch method:=network model_path:=/path/to/fcn_resnet18_sun.onnx -->
+  <arg name="config" default="$(find segnet)/config/segnet_node.yaml"/>
+  <arg name="method" default="appearance"/>
+  <arg name="model_path" default=""/>
+  <node pkg="segnet" type="segnet_ros_node.py" name="segnet_node" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="method" value="$(arg method)"/>
+    <param name="model_path" value="$(arg model_path)"/>
+  </node>
+</launch>

@@ -1,0 +1,184 @@
+#!/usr/bin/env python3
+"""segnet_ros_node.py (node name in launch files: segnet_node): where is the floor?
+
+Subscribes /camera/image_raw (sensor_msgs/Image). Publishes, one message per processed frame and
+with the input image's header:
+  /segnet_estimations/positions    sensor_msgs/PointCloud: points[0] = centroid of the floor
+                                   region in image pixels (x right, y down, z 0); no points when
+                                   no floor is seen or the frame cannot be read
+  /segnet_estimations/overlay      bgr8, the frame with the floor tinted (only while subscribed)
+  /segnet_estimations/class_mask   mono8, 2 (SUN RGB-D floor) on the floor, 0 elsewhere
+  /segnet_estimations/color_mask   bgr8, the floor in green (only while subscribed)
+Method `appearance` (default) learns the floor from the region in front of the robot; method
+`network` runs a user's segmentation network (~model_path). Frames arriving while busy are
+dropped (newest only). Parameters: config/segnet_node.yaml.
+"""
+import sys
+
+import rospy
+from geometry_msgs.msg import Point32
+from sensor_msgs.msg import Image, PointCloud
+
+from morbot_common.frame_worker import NewestOnlyWorker
+from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.inference import ModelLoadError
+from morbot_common.ros_params import get_param
+from segnet.appearance import AppearanceConfig, AppearanceFloorSegmenter
+from segnet.network import IMAGENET_MEAN, IMAGENET_STD, NetworkConfig, NetworkFloorSegmenter
+
+LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
+STATS_PERIOD_S = 30.0  # how often the frame rate is logged
+
+
+def _triple(name, default):
+    value = rospy.get_param(name, list(default))
+    try:
+        value = [float(v) for v in value]
+        if len(value) == 3 and all(v == v and abs(v) != float("inf") for v in value):
+            return tuple(value)
+    except (TypeError, ValueError):
+        pass
+    rospy.logwarn("parameter %s=%r must be 3 numbers; using %r", rospy.resolve_name(name), value,
+                  list(default))
+    return tuple(default)
+
+
+def appearance_from_params():
+    d = AppearanceConfig()
+    p = {}
+    for key, lo, hi in (("work_width_px", 16, 1280), ("blur_px", 1, 15)):
+        p[key] = get_param("~" + key, getattr(d, key), int, lo, hi)
+    for key, lo, hi in (("grow_lightness_step", 0.0, 100.0), ("grow_chroma_step", 0.0, 100.0),
+                        ("ref_width_frac", 0.05, 1.0), ("ref_height_frac", 0.02, 0.9),
+                        ("ref_bottom_offset_frac", 0.0, 0.5), ("shadow_tolerance", 0.0, 0.9),
+                        ("highlight_tolerance", 0.0, 1.0), ("chroma_tolerance_bins", 0.0, 8.0),
+                        ("hist_blur_bins", 0.0, 8.0), ("min_likelihood", 0.0, 1.0),
+                        ("sensitivity", 0.5, 1.0), ("model_rate", 0.0, 1.0),
+                        ("min_reference_agreement", 0.0, 1.0), ("top_band_frac", 0.0, 0.5),
+                        ("max_top_band_floor_frac", 0.0, 1.0), ("smoothing_alpha", 0.01, 1.0),
+                        ("min_floor_fraction", 0.0, 0.5), ("texture_max", 1.0, 255.0)):
+        p[key] = get_param("~" + key, float(getattr(d, key)), float, lo, hi)
+    for key, lo, hi in (("relearn_after_frames", 1, 100000), ("morph_kernel_px", 1, 15),
+                        ("lightness_bins", 2, 64), ("chroma_bins", 2, 64), ("texture_bins", 1, 16)):
+        p[key] = get_param("~" + key, getattr(d, key), int, lo, hi)
+    return AppearanceConfig(**p)
+
+
+def network_from_params():
+    d = NetworkConfig()
+    return NetworkConfig(
+        input_width_px=get_param("~input_width", d.input_width_px, int, 8, 4096),
+        input_height_px=get_param("~input_height", d.input_height_px, int, 8, 4096),
+        mean=_triple("~mean", IMAGENET_MEAN), std=_triple("~std", IMAGENET_STD),
+        input_bgr=get_param("~input_bgr", d.input_bgr, bool),
+        floor_class_id=get_param("~floor_class_id", d.floor_class_id, int, 0, 100000),
+        single_channel_threshold=get_param("~single_channel_threshold",
+                                           d.single_channel_threshold, float),
+        work_width_px=get_param("~work_width_px", d.work_width_px, int, 16, 1280),
+        smoothing_alpha=get_param("~smoothing_alpha", d.smoothing_alpha, float, 0.01, 1.0),
+        morph_kernel_px=get_param("~morph_kernel_px", d.morph_kernel_px, int, 1, 15),
+        min_floor_fraction=get_param("~min_floor_fraction", d.min_floor_fraction, float, 0.0, 0.5),
+        threads=get_param("~threads", d.threads, int, 1, 64),
+        device=get_param("~device", d.device, str))
+
+
+class SegNetNode:
+    def __init__(self):
+        method = get_param("~method", "appearance", str).strip().lower()
+        model_path = get_param("~model_path", "", str).strip()
+        if method not in ("appearance", "network"):
+            rospy.logwarn("segnet: unknown method %r (appearance | network); using appearance", method)
+            method = "appearance"
+        if method == "network" and not model_path:
+            rospy.logfatal("segnet: method network needs ~model_path (an .onnx or TorchScript file)")
+            raise SystemExit(1)
+        try:
+            if method == "network":
+                self.segmenter = NetworkFloorSegmenter(model_path, network_from_params())
+                rospy.loginfo("segnet: network %s (%s), floor class %d", model_path,
+                              self.segmenter.model.backend, self.segmenter.cfg.floor_class_id)
+            else:
+                self.segmenter = AppearanceFloorSegmenter(appearance_from_params())
+                rospy.loginfo("segnet: appearance-based floor segmentation (reference region "
+                              "%.0f%% x %.0f%% at the bottom centre)",
+                              100 * self.segmenter.cfg.ref_width_frac,
+                              100 * self.segmenter.cfg.ref_height_frac)
+        except (ModelLoadError, ValueError) as exc:
+            rospy.logfatal("segnet: cannot set up the %s method: %s", method, exc)
+            raise SystemExit(1)
+        self.overlay_alpha = get_param("~overlay_alpha", 0.45, float, 0.0, 1.0)
+        self.positions_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=2)
+        self.overlay_pub = rospy.Publisher("/segnet_estimations/overlay", Image, queue_size=1)
+        self.class_pub = rospy.Publisher("/segnet_estimations/class_mask", Image, queue_size=1)
+        self.colour_pub = rospy.Publisher("/segnet_estimations/color_mask", Image, queue_size=1)
+        self.worker = NewestOnlyWorker(self.process, name="segnet", on_error=self.on_error)
+        self._stats_last = (rospy.get_time(), 0)
+        self.sub = rospy.Subscriber("/camera/image_raw", Image, self.worker.submit,
+                                    queue_size=1, buff_size=2 ** 24)
+
+    def _publish_positions(self, header, centroid_px):
+        cloud = PointCloud()
+        cloud.header = header
+        if centroid_px is not None:
+            cloud.points.append(Point32(x=centroid_px[0], y=centroid_px[1], z=0.0))
+        self.positions_pub.publish(cloud)
+
+    def process(self, msg):
+        """Worker thread: one frame in, one PointCloud (and the masks) out."""
+        try:
+            bgr = image_to_bgr(msg)
+        except (UnsupportedEncoding, BadImage) as exc:
+            # No floor known for this frame: an empty cloud makes the driving node stop.
+            rospy.logwarn_throttle(LOG_PERIOD_S, "segnet: skipping frame: %s" % exc)
+            self._publish_positions(msg.header, None)
+            return
+        try:
+            result = self.segmenter.segment(bgr)
+        except Exception as exc:  # a model that fails on one frame must not stop the node
+            rospy.logerr_throttle(LOG_PERIOD_S, "segnet: segmentation failed on a %dx%d frame: %s: %s"
+                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            self._publish_positions(msg.header, None)
+            return
+        self._publish_positions(msg.header, result.centroid_px)
+        if result.centroid_px is None:
+            rospy.loginfo_throttle(LOG_PERIOD_S, "segnet: no floor: %s" % result.reason)
+        stamp, frame = msg.header.stamp, msg.header.frame_id
+        if self.class_pub.get_num_connections() > 0:
+            self.class_pub.publish(array_to_image(result.class_mask(), stamp=stamp, frame_id=frame))
+        if self.colour_pub.get_num_connections() > 0:
+            self.colour_pub.publish(array_to_image(result.colour_mask(), stamp=stamp, frame_id=frame))
+        if self.overlay_pub.get_num_connections() > 0:
+            self.overlay_pub.publish(array_to_image(result.overlay(bgr, self.overlay_alpha),
+                                                    stamp=stamp, frame_id=frame))
+        self._log_stats()
+
+    def on_error(self, exc):
+        rospy.logerr_throttle(LOG_PERIOD_S, "segnet: frame failed: %s: %s" % (type(exc).__name__, exc))
+
+    def _log_stats(self):
+        now = rospy.get_time()
+        last_t, last_n = self._stats_last
+        if now - last_t >= STATS_PERIOD_S:
+            n = self.worker.processed
+            rospy.loginfo("segnet: %.1f frames/s processed, %d dropped so far",
+                          (n - last_n) / max(now - last_t, 1e-6), self.worker.dropped)
+            self._stats_last = (now, n)
+
+    def shutdown(self):
+        self.sub.unregister()
+        self.worker.stop()
+
+
+def main():
+    rospy.init_node("segnet_node")
+    try:
+        node = SegNetNode()
+    except SystemExit as exc:
+        return int(exc.code or 1)
+    rospy.on_shutdown(node.shutdown)
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

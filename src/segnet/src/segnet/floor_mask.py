@@ -1,0 +1,161 @@
+"""Post-processing shared by every floor segmentation method (ROS-free).
+
+A method (the appearance model or a user's network) gives a per-pixel floor score in [0, 1] at a
+small working resolution. This module turns it into what the node publishes: the floor region
+that the robot can actually drive into (connected to the bottom of the image), cleaned of specks,
+smoothed over time, its centroid in full-image pixels, and the class / colour masks.
+"""
+import cv2
+import numpy as np
+
+# SUN RGB-D class id of the floor, as in the reference segNet networks (0 other, 1 wall, 2 floor).
+FLOOR_CLASS_ID = 2
+# Colour of the floor in the colour mask and the overlay tint (BGR): the green of the reference's
+# SUN RGB-D palette for "floor" is close to this; anything not floor stays black in the mask.
+FLOOR_COLOUR_BGR = (0, 200, 0)
+
+
+def working_size(width_px, height_px, work_width_px):
+    """(w, h) of the working resolution: work_width_px wide, the image's aspect ratio, >= 8x8."""
+    work_w = int(max(8, min(int(work_width_px), int(width_px))))
+    work_h = int(max(8, round(height_px * work_w / float(width_px))))
+    return work_w, work_h
+
+
+def keep_bottom_connected(mask, min_bottom_px=1):
+    """Keeps the connected regions of a binary mask (uint8 0/1) that touch the bottom row.
+
+    The robot can only drive into floor that joins the floor under its front: a patch of floor
+    seen beyond a gap of lava is not reachable. min_bottom_px: how many bottom-row pixels a
+    region needs to count (rejects a corner speck).
+    """
+    n, labels = cv2.connectedComponents(mask, connectivity=4)
+    if n <= 1:
+        return np.zeros_like(mask)
+    bottom = labels[-1]
+    counts = np.bincount(bottom, minlength=n)
+    keep = counts >= max(1, int(min_bottom_px))
+    keep[0] = False  # label 0 is the background
+    return keep[labels].astype(np.uint8)
+
+
+def clean_mask(mask, kernel_px):
+    """Morphological opening then closing with a square kernel (kernel_px <= 1: unchanged).
+
+    Opening removes isolated false floor pixels (a grey speck on a wall), closing fills the
+    cracks that texture and painted lines leave in a real floor.
+    """
+    k = int(kernel_px)
+    if k <= 1:
+        return mask
+    kernel = np.ones((k, k), np.uint8)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
+    return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
+
+
+def centroid_full_px(mask, full_width_px, full_height_px):
+    """Centroid (x right, y down) of a working-resolution mask, in full-image pixel coordinates.
+
+    Returns None for an empty mask. Pixel centres map as x_full = (x_work + 0.5) * scale - 0.5.
+    """
+    m = cv2.moments(mask, binaryImage=True)
+    if m["m00"] <= 0:
+        return None
+    h, w = mask.shape[:2]
+    sx = full_width_px / float(w)
+    sy = full_height_px / float(h)
+    cx = (m["m10"] / m["m00"] + 0.5) * sx - 0.5
+    cy = (m["m01"] / m["m00"] + 0.5) * sy - 0.5
+    return float(cx), float(cy)
+
+
+class TemporalSmoother:
+    """Exponential moving average of the floor score, so a single noisy frame does not flip
+    the floor region (and the centroid the driving law follows).
+
+    alpha in (0, 1]: weight of the newest frame (1 = no smoothing). The state resets when the
+    frame size changes.
+    """
+
+    def __init__(self, alpha):
+        self.alpha = float(min(1.0, max(0.01, alpha)))
+        self._state = None
+
+    def reset(self):
+        self._state = None
+
+    def update(self, score):
+        score = score.astype(np.float32, copy=False)
+        if self._state is None or self._state.shape != score.shape or self.alpha >= 1.0:
+            self._state = score.copy()
+        else:
+            # in place: new = a*score + (1-a)*old
+            self._state *= (1.0 - self.alpha)
+            self._state += self.alpha * score
+        return self._state
+
+
+class FloorResult:
+    """The outcome of one frame.
+
+    floor_work: uint8 0/1 mask at the working resolution (the published floor region).
+    centroid_px: (x, y) in full-image pixels, or None when no floor is seen.
+    floor_fraction: share of the image that is floor (0..1).
+    reason: '' when floor was found, else a short text for the log (why there is none).
+    full_size: (width, height) of the input image in pixels.
+    """
+
+    __slots__ = ("floor_work", "centroid_px", "floor_fraction", "reason", "full_size")
+
+    def __init__(self, floor_work, centroid_px, reason, full_size):
+        self.floor_work = floor_work
+        self.centroid_px = centroid_px
+        self.floor_fraction = float(floor_work.mean()) if floor_work.size else 0.0
+        self.reason = reason
+        self.full_size = full_size
+
+    def floor_full(self):
+        """uint8 0/1 floor mask at the input image's resolution."""
+        w, h = self.full_size
+        return cv2.resize(self.floor_work, (w, h), interpolation=cv2.INTER_NEAREST)
+
+    def class_mask(self):
+        """mono8 class mask at full resolution: FLOOR_CLASS_ID on the floor, 0 elsewhere."""
+        return self.floor_full() * np.uint8(FLOOR_CLASS_ID)
+
+    def colour_mask(self):
+        """bgr8 colour mask at full resolution: FLOOR_COLOUR_BGR on the floor, black elsewhere."""
+        floor = self.floor_full()
+        out = np.zeros(floor.shape + (3,), np.uint8)
+        out[floor.astype(bool)] = FLOOR_COLOUR_BGR
+        return out
+
+    def overlay(self, bgr, alpha=0.45):
+        """The input image with the floor tinted and the centroid marked (a new array)."""
+        floor = self.floor_full().astype(bool)
+        out = bgr.copy()
+        if floor.any():
+            tint = np.array(FLOOR_COLOUR_BGR, np.float32)
+            out[floor] = (out[floor].astype(np.float32) * (1.0 - alpha) + tint * alpha).astype(np.uint8)
+        if self.centroid_px is not None:
+            c = (int(round(self.centroid_px[0])), int(round(self.centroid_px[1])))
+            cv2.circle(out, c, 8, (0, 0, 255), -1)
+            w, h = self.full_size
+            cv2.line(out, (w // 2, h - 1), c, (0, 0, 255), 2)
+        else:
+            cv2.putText(out, "no floor" + (": " + self.reason if self.reason else ""), (10, 30),
+                        cv2.FONT_HERSHEY_SIMPLEX, 0.7, (0, 0, 255), 2)
+        return out
+
+
+def finish(score_work, smoother, full_size, threshold=0.5, kernel_px=3, min_bottom_px=2,
+           min_floor_fraction=0.002, reason_if_empty="no floor region at the bottom of the image"):
+    """score (working resolution, 0..1) -> smoothed, cleaned, bottom-connected FloorResult."""
+    smoothed = smoother.update(score_work) if smoother is not None else score_work
+    mask = (smoothed >= threshold).astype(np.uint8)
+    mask = clean_mask(mask, kernel_px)
+    mask = keep_bottom_connected(mask, min_bottom_px)
+    if mask.mean() < min_floor_fraction:
+        mask[:] = 0
+        return FloorResult(mask, None, reason_if_empty, full_size)
+    return FloorResult(mask, centroid_full_px(mask, full_size[0], full_size[1]), "", full_size)
