@@ -214,3 +214,16 @@ def test_the_overlay_draws_the_box_only_where_the_flags_ask():
     assert int(labelled[100:120, 100:200].astype(bool).sum()) > int(boxed[100:120, 100:200].astype(bool).sum())
     assert not draw_detections(img, [det], labels, set()).any()
     assert not img.any()                                      # the input frame is never drawn on
+
+
+def test_preprocess_is_the_shared_letterbox_then_nanodet_normalisation():
+    from morbot_common.inference import letterbox
+    img = load_photo("coffee")  # 600x400: padded top and bottom
+    blob, (scale, pad_x, pad_y) = nanodet.preprocess(img, 416)
+    padded, ref_scale, ref_x, ref_y = letterbox(img, 416, pad_value=0, interpolation=cv2.INTER_LINEAR)
+    assert (scale, pad_x, pad_y) == (ref_scale, ref_x, ref_y)
+    ref = ((padded.astype(np.float32) - nanodet.MEAN_BGR) / nanodet.STD_BGR).transpose(2, 0, 1)[None]
+    assert blob.shape == (1, 3, 416, 416) and blob.dtype == np.float32
+    np.testing.assert_allclose(blob, ref, atol=1e-4)
+    with pytest.raises(ValueError):
+        nanodet.preprocess(np.zeros((480, 640), np.uint8))

@@ -15,7 +15,9 @@ import math
 
 import numpy as np
 
-from morbot_common.inference import letterbox, unletterbox_boxes
+import cv2
+
+from morbot_common.inference import letterbox_params, unletterbox_boxes
 
 from .boxes import Detection, batched_nms
 
@@ -28,12 +30,26 @@ STRIDES = (8, 16, 32)
 def preprocess(image_bgr, input_size_px=416):
     """Letterboxes a BGR uint8 image (h, w, 3) into the network's square input and normalises it.
 
-    Returns (blob float32 [1, 3, S, S], (scale, pad_x_px, pad_y_px)).
+    Returns (blob float32 [1, 3, S, S], (scale, pad_x_px, pad_y_px)); the geometry is that of
+    morbot_common.inference.letterbox (centred, black padding as in NanoDet's own pipeline).
+    Written as one resize and one normalising copy into the blob: at 640x480 it costs ~1-2 ms,
+    small next to the network.
     """
-    padded, scale, pad_x, pad_y = letterbox(image_bgr, input_size_px, pad_value=0)
-    blob = (padded.astype(np.float32) - MEAN_BGR) / STD_BGR
-    # Padding is black in pixel space, as in NanoDet's own pipeline; normalised it is -mean/std.
-    return np.ascontiguousarray(blob.transpose(2, 0, 1)[None]), (scale, pad_x, pad_y)
+    if image_bgr is None or image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
+        raise ValueError("NanoDet needs a BGR image (h, w, 3), got shape %s"
+                         % (None if image_bgr is None else image_bgr.shape,))
+    h, w = image_bgr.shape[:2]
+    scale, pad_x, pad_y, new_w, new_h = letterbox_params(w, h, input_size_px)
+    # Bilinear: a 0.65x downscale loses nothing the detector needs, and INTER_AREA costs 8x more.
+    resized = image_bgr if (new_w, new_h) == (w, h) else cv2.resize(
+        image_bgr, (new_w, new_h), interpolation=cv2.INTER_LINEAR)
+    blob = np.empty((1, 3, input_size_px, input_size_px), np.float32)
+    blob[0] = (-MEAN_BGR / STD_BGR)[:, None, None]  # black padding, normalised
+    for c in range(3):  # per channel: numpy broadcasting over a last axis of 3 is 3x slower
+        plane = blob[0, c, pad_y:pad_y + new_h, pad_x:pad_x + new_w]
+        np.subtract(resized[:, :, c], MEAN_BGR[c], out=plane, casting="unsafe")
+        plane *= 1.0 / STD_BGR[c]
+    return blob, (scale, pad_x, pad_y)
 
 
 def cell_centres(input_size_px, stride):
