@@ -12,4 +12,6 @@
   <depend>sensor_msgs</depend>
   <depend>morbot_common</depend>
   <test_depend>rostest</test_depend>
+  <test_depend>web_video_server</test_depend>
+  <test_depend>python3-psutil</test_depend>
 </package>
