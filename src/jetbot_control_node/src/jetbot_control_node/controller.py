@@ -153,6 +153,6 @@ class MotorController(object):
                 return
             self._closed = True
             self._stop()
-            self.driver.set_led(0, 0, 0)
+            lights = self.driver.set_led(0, 0, 0)
             self.driver.close()
-        self._log("info", "shut down: motors stopped, lights off")
+        self._log("info", "shut down: motors stopped" + (", lights off" if lights else ""))
