@@ -195,3 +195,18 @@ def test_a_slow_client_gets_the_newest_frame_not_a_growing_backlog(server):
     # At ~1.5 frames/s the client skips most frames; what it gets was the newest one when sent.
     assert min(gaps_s) > 0.3, gaps_s
     assert max(lags_s) < 1.0, lags_s
+
+
+def test_a_viewer_that_leaves_a_silent_topic_is_noticed_and_the_topic_dropped(server):
+    reader = MjpegReader(server.port, "/stream?topic=/silent")
+    assert reader.status_line.startswith("HTTP/1.0 200")
+    deadline = time.monotonic() + 3.0
+    while server.hub.client_count() != 1 and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert server.hub.client_count() == 1 and server.hub.subscribed_topics() == ["/silent"]
+    reader.close()
+    deadline = time.monotonic() + 5.0
+    while server.hub.subscribed_topics() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    # Gone within keepalive (1 s) + linger (0.5 s) + reaper period (1 s), not held forever.
+    assert server.hub.client_count() == 0 and server.hub.subscribed_topics() == []

@@ -15,6 +15,7 @@ client skips frames and holds at most one frame in flight, so latency and memory
 import errno
 import fcntl
 import html
+import select
 import socket
 import struct
 import threading
@@ -35,6 +36,19 @@ def unsent_bytes(sock):
     except (OSError, ValueError):
         return None
     return struct.unpack("i", raw)[0]
+
+
+def client_closed(sock):
+    """True when the peer has closed the connection (readable with no data); never blocks."""
+    try:
+        readable, _, _ = select.select([sock], [], [], 0)
+        if not readable:
+            return False
+        return sock.recv(1, socket.MSG_PEEK | socket.MSG_DONTWAIT) == b""
+    except (BlockingIOError, InterruptedError):
+        return False
+    except OSError:
+        return True
 
 
 class ServerConfig:
@@ -179,7 +193,11 @@ class VideoRequestHandler(BaseHTTPRequestHandler):
             while not app.stopping.is_set():
                 jpeg, seq, stamp_s = stream.wait_newer(last_seq, cfg.keepalive_s)
                 if jpeg is None:
-                    continue  # no new frame (topic silent or not there yet): keep waiting
+                    # No new frame (topic silent or not there yet): keep waiting, unless the
+                    # browser went away meanwhile (it would hold the subscription forever).
+                    if client_closed(sock):
+                        return
+                    continue
                 if not self._wait_drained(sock, cfg):
                     return
                 # While we waited for the network, newer frames may have arrived: send the newest.

@@ -1,0 +1,244 @@
+#!/usr/bin/env python3
+"""rostest: web_video_server as a ROS node, seen from a browser.
+
+The node comes from launch/web_video_server.launch (port 0 = a free port, 127.0.0.1). This test
+node publishes a known test pattern and checks, through real HTTP and a headless Chromium:
+the index lists the topic, /snapshot is a decodable JPEG of the right size (and of width/height),
+mono8 masks stream, unknown paths/types are 404, /stream_viewer shows the picture in Chromium,
+a client that connects before the topic exists gets frames within 1 s of the first publish, and
+the topic is unsubscribed once nobody watches.
+"""
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+import urllib.error
+import urllib.request
+import xmlrpc.client
+
+import cv2
+import numpy as np
+import rosgraph
+import rospy
+import rostest
+from sensor_msgs.msg import Image
+
+from morbot_common.image_codec import array_to_image
+
+PKG = "web_video_server"
+W, H = 320, 240
+
+
+def pattern(w=W, h=H):
+    """Red top-left, green top-right, blue bottom-left, white bottom-right (BGR)."""
+    img = np.zeros((h, w, 3), np.uint8)
+    img[:h // 2, :w // 2] = (0, 0, 255)
+    img[:h // 2, w // 2:] = (0, 255, 0)
+    img[h // 2:, :w // 2] = (255, 0, 0)
+    img[h // 2:, w // 2:] = (255, 255, 255)
+    return img
+
+
+def artifacts_dir():
+    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
+    path = os.path.join(root, "web_video_server")
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+def decode(jpeg):
+    return cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+
+
+def near(pixel, colour, tol=20):
+    return int(np.abs(pixel.astype(int) - colour).max()) <= tol
+
+
+class Publisher:
+    def __init__(self, topic, frame, rate_hz):
+        self.pub = rospy.Publisher(topic, Image, queue_size=1)
+        self.frame, self.period_s = frame, 1.0 / rate_hz
+        self.first_publish_s = None
+        self.count = 0
+        self.stop_event = threading.Event()
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        while not self.stop_event.is_set() and not rospy.is_shutdown():
+            msg = array_to_image(self.frame, stamp=rospy.Time.now(), frame_id="test")
+            if self.first_publish_s is None:
+                self.first_publish_s = time.time()
+            self.pub.publish(msg)
+            self.count += 1
+            self.stop_event.wait(self.period_s)
+
+    def stop(self):
+        self.stop_event.set()
+        self.thread.join(2.0)
+        self.pub.unregister()
+
+
+class TestWebVideoServer(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_web_video_server")
+        deadline = time.time() + 30.0
+        while not rospy.has_param("/web_video_server/bound_port") and time.time() < deadline:
+            time.sleep(0.1)
+        cls.port = rospy.get_param("/web_video_server/bound_port")
+        cls.base = "http://127.0.0.1:%d" % cls.port
+        cls.pattern_pub = Publisher("/wvs_test/pattern", pattern(), 15.0)
+        mask = np.zeros((H, W), np.uint8)
+        mask[:, W // 2:] = 255
+        cls.mask_pub = Publisher("/wvs_test/mask", mask, 5.0)
+        time.sleep(1.0)  # let the master list the topics
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.pattern_pub.stop()
+        cls.mask_pub.stop()
+
+    def get(self, path, timeout_s=10.0):
+        try:
+            with urllib.request.urlopen(self.base + path, timeout=timeout_s) as r:
+                return r.status, r.headers, r.read()
+        except urllib.error.HTTPError as err:
+            return err.code, err.headers, err.read()
+
+    def test_index_lists_the_image_topics(self):
+        status, headers, body = self.get("/")
+        text = body.decode()
+        self.assertEqual(status, 200)
+        self.assertIn('<a href="/stream_viewer?topic=/wvs_test/pattern">/wvs_test/pattern</a>', text)
+        self.assertIn("/stream?topic=/wvs_test/mask", text)
+        self.assertNotIn("/rosout", text)  # not an image topic
+
+    def test_snapshot_is_a_jpeg_of_the_source_size_or_of_width_and_height(self):
+        status, headers, body = self.get("/snapshot?topic=/wvs_test/pattern")
+        self.assertEqual((status, headers["Content-Type"]), (200, "image/jpeg"))
+        img = decode(body)
+        self.assertEqual(img.shape, (H, W, 3))
+        self.assertTrue(near(img[60, 80], (0, 0, 255)) and near(img[60, 240], (0, 255, 0)))
+        self.assertTrue(near(img[180, 80], (255, 0, 0)) and near(img[180, 240], (255, 255, 255)))
+        status, _, body = self.get("/snapshot?topic=/wvs_test/pattern&width=160&height=90&quality=50")
+        self.assertEqual(status, 200)
+        self.assertEqual(decode(body).shape, (90, 160, 3))
+        status, _, body = self.get("/snapshot?topic=/wvs_test/pattern&invert=true")
+        self.assertTrue(near(decode(body)[60, 80], (255, 255, 255)), "invert turns it by 180 deg")
+
+    def test_mono8_masks_stream_too(self):
+        status, _, body = self.get("/snapshot?topic=/wvs_test/mask")
+        self.assertEqual(status, 200)
+        img = decode(body)
+        self.assertEqual(img.shape, (H, W, 3))
+        self.assertLess(int(img[120, 40].max()), 15)
+        self.assertGreater(int(img[120, 280].min()), 240)
+
+    def test_unknown_paths_and_types_are_404(self):
+        self.assertEqual(self.get("/no/such/page")[0], 404)
+        self.assertEqual(self.get("/stream?topic=/wvs_test/pattern&type=vp8")[0], 404)
+        self.assertEqual(self.get("/stream_viewer?topic=/wvs_test/pattern&type=h264")[0], 404)
+
+    def test_stream_viewer_shows_the_picture_in_headless_chromium(self):
+        chromium = shutil.which("chromium") or "/usr/bin/chromium"
+        self.assertTrue(os.path.exists(chromium), "Debian chromium is in tools/apt-packages.txt")
+        profile = tempfile.mkdtemp(prefix="wvs_chromium_")
+        shot = os.path.join(artifacts_dir(), "stream_viewer.png")
+        if os.path.exists(shot):
+            os.remove(shot)
+        cmd = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+               "--no-first-run", "--disable-background-networking", "--disable-component-update",
+               "--disable-sync", "--user-data-dir=" + profile, "--window-size=640,480",
+               "--virtual-time-budget=4000", "--screenshot=" + shot,
+               self.base + "/stream_viewer?topic=/wvs_test/pattern"]
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                start_new_session=True)
+        try:
+            proc.wait(90.0)
+        except subprocess.TimeoutExpired:
+            pass
+        finally:
+            for sig in (signal.SIGTERM, signal.SIGKILL):
+                try:
+                    os.killpg(proc.pid, sig)
+                except ProcessLookupError:
+                    break
+                time.sleep(0.5)
+            shutil.rmtree(profile, ignore_errors=True)
+        self.assertTrue(os.path.exists(shot), "chromium wrote no screenshot")
+        img = cv2.imread(shot)
+        centres = {}
+        for name, colour in (("red", (0, 0, 255)), ("green", (0, 255, 0)),
+                             ("blue", (255, 0, 0)), ("white", (255, 255, 255))):
+            ys, xs = np.nonzero(np.abs(img.astype(int) - colour).max(axis=2) <= 12)
+            quarter_px = (W // 2) * (H // 2)
+            print("screenshot: %s %d px (a quarter of the image is %d px)" % (name, len(xs), quarter_px))
+            self.assertGreater(len(xs), 0.85 * quarter_px, "%s quadrant missing from the page" % name)
+            self.assertLess(len(xs), 1.15 * quarter_px, name)
+            centres[name] = (xs.mean(), ys.mean())
+        # The layout of the picture: red left of green, blue below red, white right of blue.
+        self.assertLess(centres["red"][0] + 100, centres["green"][0])
+        self.assertLess(centres["red"][1] + 80, centres["blue"][1])
+        self.assertLess(centres["blue"][0] + 100, centres["white"][0])
+
+    def test_a_client_connected_before_the_topic_exists_gets_frames_within_1s(self):
+        topic = "/wvs_test/late_%d" % os.getpid()
+        got = {}
+        sock = socket.create_connection(("127.0.0.1", self.port), timeout=20.0)
+
+        def read_first_part():
+            sock.sendall(("GET /stream?topic=%s HTTP/1.0\r\n\r\n" % topic).encode())
+            buf = b""
+            while b"\r\n\r\n" not in buf:
+                buf += sock.recv(65536)
+            got["status"] = buf.split(b"\r\n")[0]
+            buf = buf.split(b"\r\n\r\n", 1)[1]
+            while buf.count(b"\r\n\r\n") < 1 or b"Content-Length" not in buf:
+                buf += sock.recv(65536)
+            head, rest = buf.split(b"\r\n\r\n", 1)
+            length = int([l for l in head.split(b"\r\n") if l.startswith(b"Content-Length")][0].split(b": ")[1])
+            got["t_header"] = time.time()
+            while len(rest) < length:
+                rest += sock.recv(65536)
+            got["jpeg"] = rest[:length]
+            got["t"] = time.time()
+
+        reader = threading.Thread(target=read_first_part, daemon=True)
+        reader.start()
+        time.sleep(2.0)  # the browser waits on a topic nobody publishes yet
+        self.assertNotIn("t", got)
+        pub = Publisher(topic, pattern(), 20.0)
+        try:
+            reader.join(10.0)
+            self.assertIn("t", got, "no frame reached the early client")
+            delay_s = got["t"] - pub.first_publish_s
+            print("early client: first frame %.3f s after the first publish" % delay_s)
+            self.assertLess(delay_s, 1.0)
+            self.assertIn(b"200", got["status"])
+            self.assertEqual(decode(got["jpeg"]).shape, (H, W, 3))
+        finally:
+            sock.close()
+            pub.stop()
+        # Nobody watches any more: after linger_s (1 s in this test) the server unsubscribes.
+        master = xmlrpc.client.ServerProxy(rosgraph.get_master_uri())
+        deadline = time.time() + 10.0
+        while time.time() < deadline:
+            _, _, state = master.getSystemState("/test")
+            subscribers = dict((t, nodes) for t, nodes in state[1])
+            if "/web_video_server" not in subscribers.get(topic, []):
+                break
+            time.sleep(0.2)
+        self.assertNotIn("/web_video_server", subscribers.get(topic, []),
+                         "the topic must be unsubscribed when nobody watches")
+
+
+if __name__ == "__main__":
+    rostest.rosrun(PKG, "test_web_video_server", TestWebVideoServer, sys.argv)
