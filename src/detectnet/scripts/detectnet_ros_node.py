@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""detectnet_ros_node.py (node name in launch files: detectnet): COCO object detection.
+
+Subscribes ~input_topic (default /camera/image_raw, sensor_msgs/Image in bgr8, rgb8, bgra8,
+rgba8 or mono8); publishes /detections/info (vision_msgs/Detection2DArray, one per processed
+frame, with the input image's header; an empty array when nothing is seen unless
+~publish_empty is false), /detections/overlay (bgr8 boxes, labels, confidences; rendered only
+while someone subscribes) and ~vision_info (vision_msgs/VisionInfo, latched). The class names
+are on the parameter server at ~class_labels. Frames arriving while the network is busy are
+dropped (newest-only). Parameters: see config/detectnet.yaml.
+"""
+import sys
+
+import rospy
+from sensor_msgs.msg import Image
+from vision_msgs.msg import (BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesisWithPose,
+                             VisionInfo)
+
+from detectnet.detector import DEFAULT_MODEL, Detector
+from detectnet.labels import ClassLabels
+from detectnet.overlay import draw_detections, parse_overlay_flags
+from morbot_common.frame_worker import NewestOnlyWorker
+from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.inference import ModelLoadError
+from morbot_common.ros_params import get_param
+
+LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
+STATS_PERIOD_S = 30.0  # how often the frame rate is logged
+
+
+def detections_to_msg(detections, header):
+    """Detection2DArray for a frame: one Detection2D per box, results[0] = its class and score."""
+    out = Detection2DArray()
+    out.header = header
+    for det in detections:
+        d = Detection2D()
+        d.header = header
+        hyp = ObjectHypothesisWithPose()
+        hyp.id = int(det.class_id)
+        hyp.score = float(det.score)
+        d.results.append(hyp)  # never empty: scenario code reads results[0]
+        d.bbox = BoundingBox2D()
+        d.bbox.center.x = det.center_x_px
+        d.bbox.center.y = det.center_y_px
+        d.bbox.size_x = det.width_px
+        d.bbox.size_y = det.height_px
+        out.detections.append(d)
+    return out
+
+
+class DetectNetNode:
+    def __init__(self):
+        model_name = get_param("~model_name", DEFAULT_MODEL, str)
+        model_path = get_param("~model_path", "", str)
+        labels_path = get_param("~class_labels_path", "", str)
+        self.threshold = get_param("~threshold", 0.5, float, 0.0, 1.0)
+        self.publish_empty = get_param("~publish_empty", True, bool)
+        input_topic = get_param("~input_topic", "/camera/image_raw", str)
+        flags_text = get_param("~overlay_flags", "box,labels,conf", str)
+        self.flags, unknown = parse_overlay_flags(flags_text)
+        if unknown:
+            rospy.logwarn("detectnet: unknown overlay_flags token(s) %s (known: box, labels, conf, none)",
+                          ", ".join(unknown))
+        try:
+            self.labels = ClassLabels.load(labels_path or None)
+        except (IOError, OSError, ValueError) as exc:
+            rospy.logfatal("detectnet: cannot read class_labels_path %s: %s", labels_path, exc)
+            raise SystemExit(1)
+        try:
+            self.detector = Detector.create(
+                model_name, model_path=model_path, backend=get_param("~backend", "auto", str),
+                threads=get_param("~threads", 2, int, 1, 64), device=get_param("~device", "cpu", str),
+                iou_threshold=get_param("~nms_iou", 0.6, float, 0.0, 1.0),
+                max_detections=get_param("~max_detections", 100, int, 1, 10000))
+        except (ModelLoadError, KeyError, ValueError) as exc:
+            rospy.logfatal("detectnet: cannot load the detection model: %s", exc)
+            raise SystemExit(1)
+        model = self.detector.model
+        rospy.loginfo("detectnet: %s (%s, %s), %d labels, threshold %.2f, input %s, overlay %s",
+                      model.path, model.backend, self.detector.model_name, len(self.labels),
+                      self.threshold, input_topic, ",".join(sorted(self.flags)) or "none")
+
+        # Like the reference: labels on the parameter server, VisionInfo pointing at them.
+        labels_param = rospy.resolve_name("~class_labels")
+        rospy.set_param(labels_param, list(self.labels.names))
+        self.info_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=2)
+        self.overlay_pub = rospy.Publisher("/detections/overlay", Image, queue_size=1)
+        self.vision_info_pub = rospy.Publisher("~vision_info", VisionInfo, queue_size=1, latch=True)
+        info = VisionInfo()
+        info.header.stamp = rospy.Time.now()
+        info.method = "%s (%s)" % (self.detector.model_name, model.path)
+        info.database_location = labels_param
+        info.database_version = 0
+        self.vision_info_pub.publish(info)
+
+        self.worker = NewestOnlyWorker(self.process, name="detectnet", on_error=self.on_error)
+        self._stats_last = (rospy.get_time(), 0, 0.0)
+        # buff_size: rospy's default 64 kB would queue a 900 kB frame in pieces, i.e. old frames.
+        self.sub = rospy.Subscriber(input_topic, Image, self.worker.submit, queue_size=1,
+                                    buff_size=2 ** 24)
+
+    def process(self, msg):
+        """Worker thread: one frame in, one Detection2DArray out."""
+        try:
+            bgr = image_to_bgr(msg)
+        except (UnsupportedEncoding, BadImage) as exc:
+            rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: cannot use the frame on %s: %s"
+                                  % (self.sub.resolved_name, exc))
+            # Nothing can be seen in an unreadable frame: consumers stop rather than act on old news.
+            if self.publish_empty:
+                self.info_pub.publish(detections_to_msg([], msg.header))
+            return
+        try:
+            detections = self.detector.detect(bgr, self.threshold)
+        except Exception as exc:  # a model that fails on one frame must not stop the node
+            rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: the model failed on a %dx%d frame: %s: %s"
+                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            detections = []
+        if detections or self.publish_empty:
+            self.info_pub.publish(detections_to_msg(detections, msg.header))
+        if self.overlay_pub.get_num_connections() > 0:
+            overlay = draw_detections(bgr, detections, self.labels, self.flags)
+            self.overlay_pub.publish(array_to_image(overlay, stamp=msg.header.stamp,
+                                                    frame_id=msg.header.frame_id))
+        self._log_stats()
+
+    def on_error(self, exc):
+        rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: frame failed: %s: %s" % (type(exc).__name__, exc))
+
+    def _log_stats(self):
+        now = rospy.get_time()
+        last_t, last_n, last_busy = self._stats_last
+        if now - last_t >= STATS_PERIOD_S:
+            n, busy = self.worker.processed, self.worker.busy_s
+            frames = max(n - last_n, 1)
+            rospy.loginfo("detectnet: %.1f frames/s, %.1f ms per frame, %d dropped so far",
+                          (n - last_n) / max(now - last_t, 1e-6), 1000.0 * (busy - last_busy) / frames,
+                          self.worker.dropped)
+            self._stats_last = (now, n, busy)
+
+    def shutdown(self):
+        self.sub.unregister()
+        self.worker.stop()
+
+
+def main():
+    rospy.init_node("detectnet")
+    try:
+        node = DetectNetNode()
+    except SystemExit as exc:
+        return int(exc.code or 1)
+    rospy.on_shutdown(node.shutdown)
+    rospy.spin()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
