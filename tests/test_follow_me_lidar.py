@@ -58,8 +58,9 @@ def test_nan_inf_and_out_of_range_readings_are_not_obstacles():
     s = LidarSectors().summarize(ranges, -math.pi, STEP, range_min_m=0.15, range_max_m=12.0)
     assert not (s.front_blocked or s.left_blocked or s.right_blocked)
     assert s.d_front_m == pytest.approx(5.0)  # the beams at +-16..19 deg still count
-    empty = LidarSectors().summarize([], -math.pi, STEP)
-    assert math.isinf(empty.d_front_m) and empty.valid_beams == 0
+    assert LidarSectors().summarize([], -math.pi, STEP) is None
+    assert LidarSectors().summarize([1.0] * 10, -math.pi, 0.0) is None
+    assert LidarSectors().summarize([1.0] * 10, float("nan"), STEP) is None
 
 
 @pytest.mark.parametrize("d, expected", [

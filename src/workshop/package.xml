@@ -14,5 +14,8 @@
   <depend>vision_msgs</depend>
   <depend>posenet</depend>
   <depend>morbot_common</depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>python3-paho-mqtt</exec_depend>
+  <exec_depend>mosquitto</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

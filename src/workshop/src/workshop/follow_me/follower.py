@@ -91,7 +91,8 @@ class FollowerCore(object):
         self.scan = summary
         self.scan_time_s = now_s
 
-    def _scan_fresh(self, now_s):
+    def scan_fresh(self, now_s):
+        """True when the latest scan is younger than scan_timeout_s."""
         return self.scan is not None and now_s - self.scan_time_s <= self.p.scan_timeout_s
 
     def on_command(self, cmd, now_s):
@@ -130,7 +131,7 @@ class FollowerCore(object):
         return True, "%s %d deg" % (name, cmd.angle_deg)
 
     def _backward_confirmed(self, now_s):
-        return self._scan_fresh(now_s) and self.scan.d_front_m < self.p.backward_confirm_m
+        return self.scan_fresh(now_s) and self.scan.d_front_m < self.p.backward_confirm_m
 
     def _enter(self, state):
         self.state = state
@@ -150,7 +151,7 @@ class FollowerCore(object):
             self._enter(INACTIVE)
             return Output(0.0, 0.0, 0.0, LED_BLUE, self.state,
                           "watchdog: no command for %.1f s: stopped and deactivated" % p.watchdog_s)
-        fresh = self._scan_fresh(now_s)
+        fresh = self.scan_fresh(now_s)
         scan = self.scan if fresh else ScanSummary(d_front_m=float("nan"))
         obstacle = fresh and (scan.front_blocked or scan.left_blocked or scan.right_blocked)
         led = LED_RED if (obstacle or not fresh) else LED_GREEN

@@ -68,10 +68,15 @@ class LidarSectors(object):
 
     def summarize(self, ranges_m, angle_min_rad, angle_increment_rad, range_min_m=0.0,
                   range_max_m=float("inf")):
-        """ScanSummary of one scan (ranges in metres, angles in radians as in LaserScan)."""
-        ranges = np.asarray(ranges_m, dtype=float).ravel()
-        if ranges.size == 0 or not math.isfinite(angle_min_rad) or not math.isfinite(angle_increment_rad):
-            return ScanSummary()
+        """ScanSummary of one scan (ranges in metres, angles in radians as in LaserScan), or None
+        for a scan that cannot be used at all (no beams, non-finite or zero angle step)."""
+        try:
+            ranges = np.asarray(ranges_m, dtype=float).ravel()
+        except (TypeError, ValueError):
+            return None
+        if (ranges.size == 0 or not math.isfinite(angle_min_rad)
+                or not math.isfinite(angle_increment_rad) or angle_increment_rad == 0.0):
+            return None
         bearing = self.bearings_deg(angle_min_rad, angle_increment_rad, ranges.size)
         lo = max(float(range_min_m), 1e-3) if math.isfinite(range_min_m) else 1e-3
         hi = float(range_max_m) if math.isfinite(range_max_m) and range_max_m > 0 else np.inf

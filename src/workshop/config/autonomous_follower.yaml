@@ -1,0 +1,46 @@
+# autonomous_follower (robot side of follow-me, SPEC 7.2). Speeds in m/s and rad/s, distances
+# in metres, times in seconds, angles in degrees. Loaded by launch/follow_me.launch.
+
+# --- speeds ---------------------------------------------------------------------------------
+linear_speed_mps: 0.6            # forward speed when the front is clear beyond front_clearance_m
+angular_speed_rad_s: 0.5         # slow in-place rotation, command angle 15..28 deg
+fast_angular_speed_rad_s: 0.8    # faster rotation, command angle > 28 deg
+lateral_speed_mps: 0.4           # sideways translation (angle < 15 deg, obstacle avoidance)
+backward_speed_mps: 0.3          # backing up (confirmed backward, obstacle in front)
+small_angle_deg: 15.0            # below: translate sideways while moving forward
+large_angle_deg: 28.0            # above: rotate faster
+
+# --- LiDAR --------------------------------------------------------------------------------
+front_obstacle_m: 0.5            # front sector blocked inside this distance; speed 0 here
+lateral_obstacle_m: 0.3          # side sectors blocked inside this distance
+front_clearance_m: 1.8           # full forward speed beyond this front distance
+backward_confirm_m: 0.7          # "backward" is executed only when the front is closer than this
+front_half_angle_deg: 20.0       # front sector = +-20 deg (SPEC: |angle| > 160 with 180 ahead)
+laser_half_angle_deg: 120.0      # sides reach +-120 deg; the 120 deg behind are not used
+blocked_min_points: 10           # a sector is blocked by MORE than this many beams inside its distance
+scan_front_deg: 0.0              # scan angle that points straight ahead: 0 (REP 103, sim), 180 (thesis robot)
+scan_clockwise: false            # true when the scanner's angles grow clockwise
+scan_timeout_s: 0.5              # no scan for this long while following -> hold still, red light
+
+# --- command timing -----------------------------------------------------------------------
+backward_duration_s: 0.5         # one confirmed backward backs up this long
+pause_after_stop_s: 0.5          # short pause after "stop" before moving again
+pause_after_backward_s: 0.5      # short pause after backing up
+command_hold_s: 1.0              # a motion command is executed at most this long (vision re-sends per frame)
+watchdog_s: 3.0                  # no valid MQTT command this long -> stop and deactivate
+
+# --- node ---------------------------------------------------------------------------------
+control_rate_hz: 10.0            # control timer
+battery_period_s: 5.0            # battery voltage (/voltage) read and logged this often
+low_battery_v: 10.5              # warn below this (3S pack of the ROSMASTER X3)
+led_scale: 1.0                   # 1: ColorRGBA in 0..1; 255 for drivers that want 0..255
+log_throttle_s: 2.0              # repeated warnings of one kind at most this often
+log_dir: ""                      # CSV logs; empty = $ROS_HOME/follow_me_logs (~/.ros/follow_me_logs)
+cmd_vel_topic: /cmd_vel
+led_topic: /led
+scan_topic: /scan
+voltage_topic: /voltage
+odom_topic: /odom                # optional: logged to the CSV for the trajectory plot
+mqtt_qos: 1
+mqtt_reconnect_min_s: 0.5        # paho retries after a broker loss, doubling up to the max
+mqtt_reconnect_max_s: 2.0

@@ -1,0 +1,33 @@
+# follow_me_vision (vision side of follow-me, SPEC 7.1). Pixels are in a 640x480 frame (boxes
+# from other frame sizes are scaled first), times in seconds. Loaded by launch/follow_me.launch.
+
+person_class_id: 1               # "person" in the SSD COCO labels
+min_score: 0.65                  # detections below this confidence are ignored
+max_disappeared_frames: 30       # ~2 s at 12-14 fps before the target counts as lost
+max_match_distance_px: 120.0     # a box farther than this (or 0.75 x the box width) is a new person
+acquire_timeout_s: 5.0           # after an outside "activate": wait this long for a person
+
+# activation / deactivation gesture: arms widened and closed three times
+gesture_cycles: 3
+gesture_window_s: 10.0           # the oscillations must fit in this window
+gesture_widen_ratio: 1.25        # box aspect (w/h) this much above the person's usual: arms out
+gesture_narrow_ratio: 1.10       # back below this: arms closed
+gesture_max_wide_s: 3.0          # a longer wide phase is not part of the gesture
+
+# commands from the target's box (SPEC 7.1)
+backward_bottom_px: 465.0        # bottom edge at or below this line -> backward
+stop_bottom_px: 450.0            # 450..465 -> stop (and remember when)
+stop_hold_s: 0.7                 # no turning/forward commands this long after a stop
+left_of_px: 310.0                # centroid x below -> left
+right_of_px: 330.0               # centroid x above -> right
+
+# safety checks
+collision_stop_probability: 0.8  # another object this likely in the way -> stop
+collision_warn_probability: 0.5  # ... this likely -> warning in the log
+
+log_throttle_s: 2.0
+detections_topic: /detections/info
+image_size_topic: /image_size
+mqtt_qos: 1
+mqtt_reconnect_min_s: 0.5
+mqtt_reconnect_max_s: 2.0

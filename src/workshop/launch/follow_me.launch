@@ -1,0 +1,120 @@
+<launch>
+  <!-- Follow-me with LiDAR fusion over MQTT (SPEC 7): the ROSMASTER X3 person follower.
+       camera -> detectnet -> follow_me_vision ==MQTT robot/control==> autonomous_follower
+       (+ /scan) -> /cmd_vel, /led -> jetbot_controller (rosmaster driver, or sim).
+       On the robot:     roslaunch workshop follow_me.launch start_broker:=true with_controller:=true
+       In the simulator: roslaunch workshop follow_me.launch sim:=true start_broker:=true with_controller:=true
+       Then activate: the arm gesture (widen/close three times), or
+         mosquitto_pub -h 127.0.0.1 -p 1883 -t robot/control -m '{"command": "activate"}'
+       Protocol, light bar and CSV logs: src/workshop/docs/follow_me.md -->
+  <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
+  <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera, motors and LiDAR -->
+  <arg name="world" default="room_obstacles_walk"/>
+  <arg name="camera_type" default="webcam"/>      <!-- the X3's camera is a USB (UVC) camera -->
+  <arg name="start_lidar" default="$(eval not sim)"/>  <!-- real robot: rplidar_ros driver -->
+  <arg name="lidar_port" default="/dev/rplidar"/>
+  <arg name="scan_front_deg" default="$(eval 0.0 if sim else 180.0)"/>  <!-- scan angle straight ahead -->
+  <arg name="scan_clockwise" default="false"/>
+
+  <!-- MQTT -->
+  <arg name="start_broker" default="false"/>      <!-- true: start mosquitto here -->
+  <arg name="mqtt_host" default="127.0.0.1"/>
+  <arg name="mqtt_port" default="1883"/>
+  <arg name="mqtt_topic" default="robot/control"/>
+  <arg name="mqtt_username" default=""/>          <!-- set both to require a login -->
+  <arg name="mqtt_password" default=""/>
+  <arg name="mqtt_tls_ca_file" default=""/>       <!-- clients: CA that signed the broker's cert -->
+  <arg name="mqtt_tls_cert_file" default=""/>     <!-- clients: optional client certificate -->
+  <arg name="mqtt_tls_key_file" default=""/>
+  <arg name="broker_bind_address" default="127.0.0.1"/>  <!-- 0.0.0.0: reachable from the LAN -->
+  <arg name="broker_certfile" default=""/>        <!-- broker: TLS certificate and key -->
+  <arg name="broker_keyfile" default=""/>
+  <arg name="broker_cafile" default=""/>
+
+  <arg name="start_vision" default="true"/>       <!-- false: the vision program runs elsewhere -->
+  <arg name="min_score" default="0.65"/>          <!-- vision side confidence threshold -->
+  <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
+  <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
+  <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
+  <arg name="web_video" default="true"/>
+  <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
+  <arg name="web_address" default="0.0.0.0"/>
+  <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+
+  <group if="$(arg start_broker)">
+    <node pkg="workshop" type="follow_me_broker.py" name="follow_me_broker" output="screen">
+      <param name="port" value="$(arg mqtt_port)"/>
+      <param name="bind_address" value="$(arg broker_bind_address)"/>
+      <param name="username" value="$(arg mqtt_username)"/>
+      <param name="password" value="$(arg mqtt_password)"/>
+      <param name="certfile" value="$(arg broker_certfile)"/>
+      <param name="keyfile" value="$(arg broker_keyfile)"/>
+      <param name="cafile" value="$(arg broker_cafile)"/>
+    </node>
+  </group>
+
+  <group unless="$(arg sim)">
+    <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
+      <param name="camera_type" value="$(arg camera_type)"/>
+    </node>
+  </group>
+  <group if="$(arg start_lidar)">
+    <node pkg="rplidar_ros" type="rplidarNode" name="rplidar" output="screen">
+      <param name="serial_port" value="$(arg lidar_port)"/>
+      <param name="serial_baudrate" value="115200"/>
+      <param name="frame_id" value="laser"/>
+    </node>
+  </group>
+  <group if="$(arg sim)">
+    <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="world" value="$(arg world)"/>
+      <arg name="robot" value="mecanum"/>
+      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="plot" value="$(arg plot)"/>
+    </include>
+  </group>
+
+  <group if="$(arg web_video)">
+    <node pkg="web_video_server" type="web_video_server" name="web_video_server">
+      <param name="port" value="$(arg web_port)"/>
+      <param name="address" value="$(arg web_address)"/>
+    </node>
+  </group>
+
+  <group if="$(arg start_vision)">
+    <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen"/>
+    <node pkg="workshop" type="follow_me_vision.py" name="follow_me_vision" output="screen">
+      <rosparam file="$(arg vision_config)" command="load"/>
+      <param name="min_score" value="$(arg min_score)"/>
+      <param name="mqtt_host" value="$(arg mqtt_host)"/>
+      <param name="mqtt_port" value="$(arg mqtt_port)"/>
+      <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
+      <param name="mqtt_username" value="$(arg mqtt_username)"/>
+      <param name="mqtt_password" value="$(arg mqtt_password)"/>
+      <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
+      <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
+      <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>
+    </node>
+  </group>
+
+  <node pkg="workshop" type="autonomous_follower.py" name="autonomous_follower" output="screen">
+    <rosparam file="$(arg follower_config)" command="load"/>
+    <param name="scan_front_deg" value="$(arg scan_front_deg)"/>
+    <param name="scan_clockwise" value="$(arg scan_clockwise)"/>
+    <param name="log_dir" value="$(arg log_dir)"/>
+    <param name="mqtt_host" value="$(arg mqtt_host)"/>
+    <param name="mqtt_port" value="$(arg mqtt_port)"/>
+    <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
+    <param name="mqtt_username" value="$(arg mqtt_username)"/>
+    <param name="mqtt_password" value="$(arg mqtt_password)"/>
+    <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
+    <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
+    <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>
+  </node>
+
+  <group if="$(arg with_controller)">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+      <param name="driver" value="$(eval 'sim' if sim else 'rosmaster')"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,21 @@
+<launch>
+  <!-- Only the MQTT broker of follow-me (mosquitto), e.g. on the robot while the vision program
+       runs on a laptop:  roslaunch workshop follow_me_broker.launch bind_address:=0.0.0.0 username:=... password:=...
+       Bound to 127.0.0.1 by default. -->
+  <arg name="port" default="1883"/>
+  <arg name="bind_address" default="127.0.0.1"/>
+  <arg name="username" default=""/>
+  <arg name="password" default=""/>
+  <arg name="certfile" default=""/>
+  <arg name="keyfile" default=""/>
+  <arg name="cafile" default=""/>
+  <node pkg="workshop" type="follow_me_broker.py" name="follow_me_broker" output="screen">
+    <param name="port" value="$(arg port)"/>
+    <param name="bind_address" value="$(arg bind_address)"/>
+    <param name="username" value="$(arg username)"/>
+    <param name="password" value="$(arg password)"/>
+    <param name="certfile" value="$(arg certfile)"/>
+    <param name="keyfile" value="$(arg keyfile)"/>
+    <param name="cafile" value="$(arg cafile)"/>
+  </node>
+</launch>

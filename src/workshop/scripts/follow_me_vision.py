@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""follow_me_vision: the vision side of follow-me (SPEC 7.1).
+
+/detections/info (vision_msgs/Detection2DArray) -> tracked people, activation gesture, safety
+checks -> JSON commands on the MQTT topic robot/control. It also listens on that topic, so an
+"activate" sent by a teacher (mosquitto_pub) makes it follow the most prominent person, and a
+"deactivate"/"emergency_stop" sends it back to waiting. The logic is
+workshop.follow_me.vision.FollowMeVision; this file wires it to ROS and MQTT.
+State for debugging and tests: ~status (std_msgs/String, JSON) per frame.
+"""
+import json
+import os
+import threading
+import time
+
+import rospy
+from std_msgs.msg import Int32MultiArray, String
+from vision_msgs.msg import Detection2DArray
+
+from morbot_common.ros_params import get_param
+from workshop.follow_me import protocol
+from workshop.follow_me.log_throttle import LogThrottle
+from workshop.follow_me.mqtt_link import MqttLink
+from workshop.follow_me.tracker import Box
+from workshop.follow_me.vision import FollowMeVision
+
+
+class FollowMeVisionNode(object):
+    def __init__(self):
+        self.vision = FollowMeVision(
+            person_class_id=get_param("~person_class_id", 1, int),
+            min_score=get_param("~min_score", 0.65, float, 0.0, 1.0),
+            collision_stop_probability=get_param("~collision_stop_probability", 0.8, float, 0.0, 1.01),
+            collision_warn_probability=get_param("~collision_warn_probability", 0.5, float, 0.0, 1.01),
+            acquire_timeout_s=get_param("~acquire_timeout_s", 5.0, float, 0.0),
+            tracker_kw=dict(
+                max_disappeared_frames=get_param("~max_disappeared_frames", 30, int, 0),
+                max_match_distance_px=get_param("~max_match_distance_px", 120.0, float, 1.0)),
+            gesture_kw=dict(
+                cycles=get_param("~gesture_cycles", 3, int, 1),
+                window_s=get_param("~gesture_window_s", 10.0, float, 0.5),
+                widen_ratio=get_param("~gesture_widen_ratio", 1.25, float, 1.01),
+                narrow_ratio=get_param("~gesture_narrow_ratio", 1.10, float, 1.0),
+                max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1)),
+            rules_kw=dict(
+                backward_bottom_px=get_param("~backward_bottom_px", 465.0, float),
+                stop_bottom_px=get_param("~stop_bottom_px", 450.0, float),
+                stop_hold_s=get_param("~stop_hold_s", 0.7, float, 0.0),
+                left_of_px=get_param("~left_of_px", 310.0, float),
+                right_of_px=get_param("~right_of_px", 330.0, float)))
+        self.image_size = (640, 480)
+        self.lock = threading.Lock()
+        self.throttle = LogThrottle(get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
+        self.sent = 0
+        self.status_pub = rospy.Publisher("~status", String, queue_size=5)
+        self.mqtt = MqttLink(
+            host=get_param("~mqtt_host", "127.0.0.1", str),
+            port=get_param("~mqtt_port", 1883, int, 1, 65535),
+            topic=get_param("~mqtt_topic", protocol.DEFAULT_TOPIC, str),
+            client_id=self.client_id, subscribe=True, on_message=self._on_mqtt,
+            on_status=lambda text: rospy.loginfo(text),
+            username=get_param("~mqtt_username", "", str),
+            password=get_param("~mqtt_password", "", str),
+            tls_ca_file=get_param("~mqtt_tls_ca_file", "", str),
+            tls_cert_file=get_param("~mqtt_tls_cert_file", "", str),
+            tls_key_file=get_param("~mqtt_tls_key_file", "", str),
+            tls_insecure=get_param("~mqtt_tls_insecure", False, bool),
+            qos=get_param("~mqtt_qos", 1, int, 0, 2),
+            reconnect_min_s=get_param("~mqtt_reconnect_min_s", 0.5, float, 0.1),
+            reconnect_max_s=get_param("~mqtt_reconnect_max_s", 2.0, float, 0.1))
+        rospy.on_shutdown(self.mqtt.stop)
+        self.mqtt.start()
+        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+                         self._on_image_size, queue_size=1)
+        rospy.Subscriber(get_param("~detections_topic", "/detections/info", str), Detection2DArray,
+                         self._on_detections, queue_size=5)
+        # Status also without detections (is MQTT up?), once a second.
+        self.status_timer = rospy.Timer(rospy.Duration(1.0), lambda _e: self._publish_status())
+        rospy.loginfo("follow_me_vision ready: MQTT %s:%d topic %s; waiting for the gesture or activate",
+                      self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+
+    def _log(self, level, key, text):
+        line = self.throttle(key, text)
+        if line is not None:
+            level(line)
+
+    def _on_image_size(self, msg):
+        if len(msg.data) >= 2 and msg.data[0] > 0 and msg.data[1] > 0:
+            self.image_size = (int(msg.data[0]), int(msg.data[1]))
+        else:
+            self._log(rospy.logwarn, "image_size", "ignored /image_size %r (need [width, height] > 0)"
+                      % (list(msg.data),))
+
+    def _on_mqtt(self, payload):
+        cmd = protocol.decode(payload)
+        if isinstance(cmd, protocol.ProtocolError) or cmd.source == self.client_id:
+            return  # the robot side logs bad messages; our own commands come back here too
+        with self.lock:
+            events = self.vision.on_external_command(cmd.name, time.monotonic())
+        for e in events:
+            rospy.loginfo(e)
+
+    def _boxes(self, msg):
+        boxes = []
+        for det in msg.detections:
+            if not det.results:
+                self._log(rospy.logwarn, "no results", "ignored a Detection2D with an empty results list")
+                continue
+            hyp = det.results[0]
+            box = Box(det.bbox.center.x, det.bbox.center.y, det.bbox.size_x, det.bbox.size_y,
+                      hyp.score, hyp.id)
+            if not box.is_valid():
+                self._log(rospy.logwarn, "bad box", "ignored a detection with a bad box %r" % (box,))
+                continue
+            boxes.append(box)
+        return boxes
+
+    def _on_detections(self, msg):
+        now = time.monotonic()
+        boxes = self._boxes(msg)
+        with self.lock:
+            res = self.vision.process(now, boxes, self.image_size[0], self.image_size[1])
+        for e in res.events:
+            level = rospy.logwarn if e.startswith(("warning", "target", "collision")) else rospy.loginfo
+            self._log(level, e.split(":")[0][:30], e)
+        for name, angle in res.commands:
+            if self.mqtt.publish(protocol.encode(name, angle, source=self.client_id)):
+                self.sent += 1
+            else:
+                self._log(rospy.logwarn, "mqtt down", "MQTT not connected: command %s dropped" % name)
+        self._publish_status(res)
+
+    def _publish_status(self, res=None):
+        tb = res.target_box if res is not None else None
+        with self.lock:
+            people = sum(1 for t in self.vision.tracker.tracks.values() if t.matched)
+            state, target_id = self.vision.state, self.vision.target_id
+        self.status_pub.publish(String(data=json.dumps({
+            "state": state, "target_id": target_id,
+            "commands": [[n, a] for n, a in res.commands] if res is not None else [],
+            "target_box": None if tb is None else [tb.cx_px, tb.cy_px, tb.w_px, tb.h_px],
+            "people": people,
+            "collision_p": round(res.collision_p, 3) if res is not None else 0.0,
+            "switch_p": round(res.switch_p, 3) if res is not None else 0.0,
+            "sent": self.sent, "mqtt_connected": self.mqtt.connected})))
+
+
+def main():
+    rospy.init_node("follow_me_vision")
+    FollowMeVisionNode()
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Fault tests of follow-me (issue 13), each with a measured figure, against real processes:
+mosquitto on a free 127.0.0.1 port, autonomous_follower and follow_me_vision nodes, hand-made
+/detections/info (a person ahead) and /scan (a room with walls 5 m away) from this test.
+
+- emergency_stop -> zero velocity within 0.2 s, no motion until activate
+- malformed JSON, unknown command, missing angle -> ignored with a log line, robot unaffected
+- vision node killed -> robot stopped within 3.5 s (and deactivated)
+- broker killed -> stopped within 3.5 s; after the broker restarts and activate, it follows again
+Figures are printed and written to $TEST_ARTIFACTS_DIR/follow_me/faults.txt.
+"""
+import os
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import String
+from vision_msgs.msg import Detection2DArray
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import follow_me_testlib as lib  # noqa: E402
+from workshop.follow_me import csv_log  # noqa: E402
+from workshop.follow_me.broker import Mosquitto  # noqa: E402
+
+FIGURES = []
+
+
+def figure(name, value, unit, limit=None):
+    line = "%-55s %8.3f %s" % (name, value, unit) + ("" if limit is None else "  (limit %g %s)" % (limit, unit))
+    FIGURES.append(line)
+    print("[figure] " + line, flush=True)
+
+
+class FollowMeFaults(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("follow_me_faults_test")
+        cls.art = lib.artifacts_dir("faults")
+        cls.log_dir = os.path.join(cls.art, "csv")
+        cls.broker = Mosquitto(log_path=os.path.join(cls.art, "mosquitto.log")).start()
+        cls.port = cls.broker.port
+        cls.cmd_vel = lib.CmdVel()
+        cls.led = lib.Led()
+        cls.rosout = lib.Rosout()
+        cls.vision_status = lib.Recorder("/follow_me_vision/status", String)
+        cls.follower_status = lib.Recorder("/autonomous_follower/status", String)
+        cls.scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=1)
+        cls.det_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=1)
+        cls.follower = lib.start_node("workshop", "autonomous_follower.py", "autonomous_follower",
+                                      os.path.join(cls.art, "autonomous_follower.log"),
+                                      mqtt_port=cls.port, log_dir=cls.log_dir)
+        cls.vision = None
+        cls.start_vision()
+        cls.scans = lib.Periodic(lambda: cls.scan_pub.publish(lib.clear_scan()), 10.0)
+        cls.dets = lib.Periodic(lambda: cls.det_pub.publish(lib.person_detections()), 12.0)
+        cls.mqtt = lib.MqttTester(cls.port)
+        for rec in (cls.follower_status, cls.vision_status):
+            lib.wait_status(rec, lambda s: s.get("mqtt_connected"), 30.0)
+
+    @classmethod
+    def start_vision(cls):
+        cls.vision = lib.start_node("workshop", "follow_me_vision.py", "follow_me_vision",
+                                    os.path.join(cls.art, "follow_me_vision.log"), mqtt_port=cls.port)
+        lib.wait_status(cls.vision_status, lambda s: s.get("mqtt_connected"), 30.0)
+
+    @classmethod
+    def tearDownClass(cls):
+        for p in ("dets", "scans"):
+            getattr(cls, p).stop()
+        cls.mqtt.stop()
+        lib.stop_process(cls.vision)
+        lib.stop_process(cls.follower)
+        cls.broker.cleanup()
+        with open(os.path.join(cls.art, "faults.txt"), "w") as f:
+            f.write("\n".join(FIGURES) + "\n")
+
+    # -- helpers ----------------------------------------------------------------------------
+    def activate_and_wait_moving(self, timeout_s=5.0):
+        t0 = self.mqtt.send("activate")
+        waited = self.cmd_vel.wait_for(lambda m: m.linear.x > 0.5, timeout_s)
+        self.assertIsNotNone(waited, "robot did not drive forward within %.0f s of activate" % timeout_s)
+        return time.monotonic() - t0
+
+    def first_blue_after(self, t0):
+        for t, m in self.led.since(t0):
+            if (m.r, m.g, m.b) == (0.0, 0.0, 1.0):
+                return t - t0
+        self.fail("the light never turned blue")
+
+    def deactivate(self):
+        self.mqtt.send("deactivate")
+        self.assertIsNotNone(self.cmd_vel.wait_for(lambda m: not lib.twist_moving(m), 2.0))
+        time.sleep(0.3)
+
+    # -- tests ------------------------------------------------------------------------------
+    def test_1_activate_follows_the_person_ahead_with_green_light(self):
+        self.assertEqual(self.led.colour(), "blue")  # ready, not moving before activate
+        _, last = self.cmd_vel.latest()
+        self.assertFalse(last is not None and lib.twist_moving(last))
+        dt = self.activate_and_wait_moving()
+        figure("activate -> driving forward", dt, "s")
+        time.sleep(0.3)
+        _, m = self.cmd_vel.latest()
+        self.assertAlmostEqual(m.linear.x, 0.6, places=3)  # clear front: full linear speed
+        self.assertEqual(self.led.colour(), "green")
+        self.deactivate()
+        self.assertEqual(self.led.colour(), "blue")
+
+    def test_2_emergency_stop_within_0_2_s_and_latched_until_activate(self):
+        self.activate_and_wait_moving()
+        t0 = self.mqtt.send("emergency_stop")
+        time.sleep(0.5)
+        dt = self.cmd_vel.first_zero_after(t0)
+        self.assertIsNotNone(dt)
+        figure("emergency_stop -> zero /cmd_vel", dt, "s", 0.2)
+        self.assertLess(dt, 0.2)
+        self.assertEqual(self.led.colour(), "red")
+        # motion commands do not move it while latched
+        t1 = time.monotonic()
+        for _ in range(20):
+            self.mqtt.send(("forward", 0))
+            time.sleep(0.1)
+        moving = [m for t, m in self.cmd_vel.since(t1) if lib.twist_moving(m)]
+        self.assertEqual(moving, [], "moved while the emergency stop was latched")
+        self.assertGreaterEqual(len(self.cmd_vel.since(t1)), 15)  # the 10 Hz loop kept publishing zero
+        self.assertIsNotNone(self.rosout.wait_line("/autonomous_follower", "latched", t1))
+        dt = self.activate_and_wait_moving()
+        figure("activate after emergency_stop -> moving again", dt, "s")
+        self.deactivate()
+
+    def test_3_malformed_unknown_and_missing_angle_are_ignored_with_a_log_line(self):
+        self.activate_and_wait_moving()
+        cases = [(b'{"command": "forward", "angle": ', "malformed JSON"),
+                 (b'{"command": "dance"}', "unknown command 'dance'"),
+                 (b'{"command": "left"}', "without \"angle\"")]
+        t_bad = time.monotonic()
+        for payload, expected in cases:
+            t0 = self.mqtt.send(payload)
+            line = self.rosout.wait_line("/autonomous_follower", expected, t0, timeout_s=3.0)
+            self.assertIsNotNone(line, "no log line with %r" % expected)
+        # the robot kept following the vision side's commands all along
+        time.sleep(0.5)
+        speeds = [m.linear.x for _, m in self.cmd_vel.since(t_bad)]
+        figure("min forward speed while bad messages arrived", min(speeds), "m/s")
+        self.assertGreaterEqual(min(speeds), 0.6 - 1e-6)
+        # the commands CSV records them as not accepted
+        path = sorted(p for p in os.listdir(self.log_dir) if p.startswith("follow_me_commands_"))[-1]
+        rows = csv_log.read_rows(os.path.join(self.log_dir, path))
+        notes = [r["note"] for r in rows if r["accepted"] == "0"]
+        for _, expected in cases:
+            self.assertTrue(any(expected in n for n in notes), expected)
+        self.deactivate()
+
+    def test_4_broker_killed_stops_within_3_5_s_and_following_resumes_after_restart(self):
+        self.activate_and_wait_moving()
+        t_kill = time.monotonic()
+        self.broker.kill()
+        time.sleep(4.0)
+        dt = self.cmd_vel.first_zero_after(t_kill)
+        self.assertIsNotNone(dt, "robot never stopped after the broker died")
+        figure("broker killed -> zero /cmd_vel", dt, "s", 3.5)
+        self.assertLess(dt, 3.5)
+        late = [m for t, m in self.cmd_vel.since(t_kill + dt) if lib.twist_moving(m)]
+        self.assertEqual(late, [], "moved again with the broker down")
+        self.assertEqual(self.led.colour(), "blue")  # the watchdog deactivated it
+        figure("broker killed -> deactivated (blue light)", self.first_blue_after(t_kill), "s", 3.5)
+        t_restart = time.monotonic()
+        self.broker.start()
+        for node in ("/autonomous_follower", "/follow_me_vision"):
+            self.assertIsNotNone(self.rosout.wait_line(node, "reconnect", t_restart, timeout_s=10.0),
+                                 "%s did not reconnect" % node)
+        figure("broker restart -> both nodes reconnected", time.monotonic() - t_restart, "s")
+        self.mqtt.stop()
+        type(self).mqtt = lib.MqttTester(self.port)
+        dt = self.activate_and_wait_moving()
+        figure("activate after broker restart -> moving", dt, "s")
+        self.deactivate()
+
+    def test_5_vision_node_killed_stops_the_robot_within_3_5_s(self):
+        self.activate_and_wait_moving()
+        t_kill = time.monotonic()
+        lib.stop_process(self.vision, sig=9)
+        time.sleep(4.0)
+        dt = self.cmd_vel.first_zero_after(t_kill)
+        self.assertIsNotNone(dt)
+        figure("vision node killed -> zero /cmd_vel", dt, "s", 3.5)
+        self.assertLess(dt, 3.5)
+        late = [m for t, m in self.cmd_vel.since(t_kill + dt) if lib.twist_moving(m)]
+        self.assertEqual(late, [])
+        self.assertIsNotNone(self.rosout.wait_line("/autonomous_follower", "watchdog", t_kill, 1.0))
+        self.assertEqual(self.led.colour(), "blue")
+        figure("vision node killed -> deactivated (blue light)", self.first_blue_after(t_kill), "s", 3.5)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("workshop", "follow_me_faults", FollowMeFaults)
