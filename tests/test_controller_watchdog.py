@@ -163,3 +163,33 @@ def test_led_colours_accept_both_scales(rgba, expected):
 def test_led_with_nan_is_refused():
     with pytest.raises(ValueError):
         led_to_rgb255(math.nan, 0, 0)
+
+
+def test_a_stop_that_raises_is_retried_on_every_tick_until_it_goes_through():
+    failures = [2]
+    stops = []
+
+    class FlakyDriver(NoneDriver):
+        def set_command(self, cmd):
+            pass
+
+        def stop(self):
+            if failures[0]:
+                failures[0] -= 1
+                raise OSError("I2C bus busy")
+            stops.append(True)
+
+    clock, log = Clock(), Log()
+    core = MotorController(FlakyDriver(log=Log()), log=log, clock=clock)
+    core.on_twist(0.5, 0.0, 0.0)
+    clock.t += 0.5
+    core.tick()                      # timeout: the stop raises
+    assert stops == [] and log.count("error", "failed to stop") == 1
+    clock.t += 0.1
+    core.tick()                      # raises again
+    clock.t += 0.1
+    core.tick()                      # goes through
+    assert stops == [True]
+    clock.t += 0.1
+    core.tick()
+    assert stops == [True]           # and only once

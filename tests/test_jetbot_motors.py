@@ -109,3 +109,17 @@ def test_missing_motor_device_is_retried_once_a_second_and_driving_resumes():
     assert motors.calls and motors.calls[-1] == pytest.approx((0.2, 0.2))
     errors = [m for lvl, m in lines if lvl == "error"]
     assert len(errors) == 1 and "MotorHAT at I2C bus 1 address 0x60" in errors[0]
+
+
+def test_reversed_parameters_flip_the_value_given_to_the_motor_backend():
+    class Motors(object):
+        calls = []
+
+        def set_motors(self, left, right):
+            self.calls.append((left, right))
+
+    motors = Motors()
+    driver = JetBotDriver(motors_factory=lambda: motors, right_reversed=True)
+    driver.set_command(Command(0.5, 0.0, 0.0))
+    assert motors.calls == [(0.5, -0.5)]
+    assert driver.last_motors == (0.5, 0.5)      # the robot-level value, before the wiring fix

@@ -207,3 +207,23 @@ def test_serial_lr_board_gets_json_lines_and_reports_voltage(pty_pair):
         assert len(log.messages("warn")) == 1                            # throttled
     finally:
         driver.close()
+
+
+def test_a_robot_stopped_while_unplugged_gets_a_stop_not_the_old_motion_when_replugged(board):
+    driver = RosmasterDriver(port=board.link, log=Log())
+    try:
+        assert wait_for(lambda: driver.link.connected, 5.0)
+        driver.set_command(Command(0.7, 0.0, 0.0))
+        assert wait_for(lambda: board.frames() and board.frames()[-1]["hex"]
+                        == rp.encode_motion(1, 0.7, 0, 0).hex(), 3.0)
+        board.signal(signal.SIGUSR1)
+        assert wait_for(lambda: not driver.link.connected, 3.0)
+        driver.stop()                                   # the watchdog fired while unplugged
+        replug_t = time.monotonic()
+        board.signal(signal.SIGUSR2)
+        assert wait_for(lambda: board.frames(since_s=replug_t), 3.0)
+        time.sleep(0.3)
+        after = [f["hex"] for f in board.frames(since_s=replug_t)]
+        assert after == [rp.encode_stop(1).hex()]
+    finally:
+        driver.close()

@@ -29,7 +29,7 @@ max_motor: 1.0       # motor value sent for a full-scale command, (0, 1]; scales
 jetbot_backend: auto   # auto (jetbot library if importable, else I2C) | library | i2c
 i2c_bus: 1             # /dev/i2c-1 on the Jetson Nano header
 i2c_address: 0x60      # the Adafruit MotorHAT's PCA9685 (96)
-left_reversed: false   # flip a motor that is wired the other way round (i2c backend)
+left_reversed: false   # flip a motor that is wired the other way round
 right_reversed: false
 
 # --- rosmaster and serial_lr -----------------------------------------------------------------

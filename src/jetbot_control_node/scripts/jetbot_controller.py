@@ -35,8 +35,11 @@ def build_driver(name, limits):
     port = get_param("~port", "/dev/ttyUSB0", str)
     baudrate = get_param("~baudrate", 115200, int, 1200)
     if name == "jetbot":
-        return JetBotDriver(sides=motor_sides(),
-                            backend=get_param("~jetbot_backend", "auto", str),
+        backend = get_param("~jetbot_backend", "auto", str)
+        if backend not in ("auto", "library", "i2c"):
+            rospy.logwarn("~jetbot_backend %r is not auto, library or i2c: using auto", backend)
+            backend = "auto"
+        return JetBotDriver(sides=motor_sides(), backend=backend,
                             i2c_bus=get_param("~i2c_bus", 1, int, 0),
                             i2c_address=get_param("~i2c_address", 0x60, int, 0x03, 0x77),
                             left_reversed=get_param("~left_reversed", False, bool),
@@ -105,9 +108,10 @@ def main():
         rospy.logerr("~driver %r is not one of %s: using 'none' (nothing will move)", name,
                      ", ".join(DRIVER_NAMES))
         name = "none"
-    limits = Limits(get_param("~max_linear_x", 1.0, float, 0.0),
-                    get_param("~max_linear_y", 1.0, float, 0.0),
-                    get_param("~max_angular_z", 5.0, float, 0.0))
+    # Upper bounds keep every value encodable (the Yahboom frames carry int16 thousandths).
+    limits = Limits(get_param("~max_linear_x", 1.0, float, 0.0, 30.0),
+                    get_param("~max_linear_y", 1.0, float, 0.0, 30.0),
+                    get_param("~max_angular_z", 5.0, float, 0.0, 30.0))
     driver = build_driver(name, limits)
     timeout_s = get_param("~cmd_timeout", 0.5, float, 0.05, 60.0)
     core = MotorController(driver, cmd_timeout_s=timeout_s, limits=limits, log=ros_log)
@@ -128,7 +132,12 @@ def main():
     # The deadman loop runs on the wall clock (not ROS time): it sleeps until the watchdog's
     # deadline or the next keepalive, at most 0.1 s, so a stop goes out within a few ms.
     while not rospy.is_shutdown():
-        time.sleep(core.tick())
+        try:
+            delay_s = core.tick()
+        except Exception as exc:  # a driver bug must not end the loop that stops the robot
+            rospy.logerr_throttle(5.0, "jetbot_controller: watchdog tick failed: %r" % (exc,))
+            delay_s = 0.05
+        time.sleep(delay_s)
     core.shutdown()
 
 

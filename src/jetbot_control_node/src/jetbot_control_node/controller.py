@@ -58,6 +58,7 @@ class MotorController(object):
         self._lock = threading.RLock()
         self._next_keepalive_s = None
         self._closed = False
+        self._stop_pending = False
         self.current = STOP
         self.commands = 0
         self.rejected = 0
@@ -123,6 +124,8 @@ class MotorController(object):
         with self._lock:
             if self._closed:
                 return MAX_TICK_SLEEP_S
+            if self._stop_pending and not self.watchdog.armed:
+                self._try_stop()
             if self.watchdog.check(now):
                 self.timeouts += 1
                 self._log("warn", "no /cmd_vel for %.2f s: motors stopped (the next command "
@@ -143,7 +146,18 @@ class MotorController(object):
         self.watchdog.disarm()
         self.current = STOP
         self._next_keepalive_s = None
-        self.driver.stop()
+        self._stop_pending = True
+        self._try_stop()
+
+    def _try_stop(self):
+        # A driver that raises while stopping (a bug, a dying publisher) must not leave the robot
+        # driving: the stop is retried on every tick until it goes through.
+        try:
+            self.driver.stop()
+            self._stop_pending = False
+        except Exception as exc:
+            self._log("error", "driver %s failed to stop (%r); retrying" % (self.driver.name, exc),
+                      key="stopfail", period_s=self._error_period_s)
 
     # -- end ------------------------------------------------------------------------------------
     def shutdown(self):

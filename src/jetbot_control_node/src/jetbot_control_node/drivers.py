@@ -153,7 +153,7 @@ class JetBotDriver(Driver):
         if self.backend in ("auto", "library"):
             try:
                 from jetbot import Robot
-            except ImportError as exc:
+            except Exception as exc:  # ImportError, or the library's camera/I2C set-up failing
                 if self.backend == "library":
                     raise
                 self._log("info", "jetbot library not importable (%s): driving the MotorHAT "
@@ -163,8 +163,7 @@ class JetBotDriver(Driver):
                 return Robot()
         from .motorhat import MotorHat
         self.device = "MotorHAT at I2C bus %d address 0x%02X" % (self.i2c_bus, self.i2c_address)
-        return MotorHat(self.i2c_bus, self.i2c_address, left_reversed=self.left_reversed,
-                        right_reversed=self.right_reversed)
+        return MotorHat(self.i2c_bus, self.i2c_address)
 
     def _ensure_open(self):
         if self._motors is not None:
@@ -187,6 +186,11 @@ class JetBotDriver(Driver):
         self.last_motors = (left, right)
         if not self._ensure_open():
             return False
+        # A motor wired the other way round is flipped here, for both backends.
+        if self.left_reversed:
+            left = -left
+        if self.right_reversed:
+            right = -right
         try:
             self._motors.set_motors(left, right)
             return True
