@@ -193,3 +193,15 @@ def test_a_stop_that_raises_is_retried_on_every_tick_until_it_goes_through():
     clock.t += 0.1
     core.tick()
     assert stops == [True]           # and only once
+
+
+def test_none_driver_moves_nothing_and_logs_at_most_once_a_second():
+    clock, log = Clock(), Log()
+    core = MotorController(NoneDriver(log=log, clock=clock), log=Log(), clock=clock)
+    for _ in range(30):                     # 1.5 s of commands at 20 Hz
+        core.on_twist(0.2, 0.0, 0.1)
+        clock.t += 0.05
+    would = [m for lvl, m in log.lines if "would drive" in m]
+    assert len(would) == 2
+    assert "left=0.100 right=0.300" in would[0]
+    assert core.driver.last == Command(0.2, 0.0, 0.1)

@@ -123,3 +123,15 @@ def test_reversed_parameters_flip_the_value_given_to_the_motor_backend():
     driver.set_command(Command(0.5, 0.0, 0.0))
     assert motors.calls == [(0.5, -0.5)]
     assert driver.last_motors == (0.5, 0.5)      # the robot-level value, before the wiring fix
+
+
+@pytest.mark.skipif(__import__("os").path.exists("/dev/i2c-1"), reason="this machine has an I2C bus 1")
+def test_without_an_i2c_bus_the_driver_names_the_device_and_keeps_accepting_commands():
+    lines = []
+    driver = JetBotDriver(backend="i2c", log=lambda lvl, msg: lines.append((lvl, msg)))
+    driver.set_command(Command(0.3, 0.0, 0.0))      # must not raise
+    driver.stop()
+    errors = [m for lvl, m in lines if lvl == "error"]
+    assert len(errors) == 1
+    assert "MotorHAT at I2C bus 1 address 0x60" in errors[0] and "/dev/i2c-1" in errors[0]
+    assert not driver.status().connected
