@@ -1,0 +1,55 @@
+<launch>
+  <!-- Look Me In The Eyes (SPEC 5.2): camera -> posenet_node -> face_control -> /cmd_vel -> jetbot_controller.
+       The robot turns so that the face stays where it was during the first 5 s.
+       On a JetBot:      roslaunch workshop LMITE_demo.launch with_controller:=false   (watch /cmd_vel)
+                         roslaunch workshop LMITE_demo.launch with_controller:=true    (let it turn)
+       In the simulator: roslaunch workshop LMITE_demo.launch sim:=true with_controller:=true
+                         rosservice call /sim_bot/start_motion    (the person steps sideways)
+       Watch http://<robot-ip>:8080/stream?topic=/pose_estimations/overlay -->
+  <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
+  <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
+  <arg name="world" default="face_close"/>        <!-- sim world (sim_bot/worlds/<name>.yaml or a path) -->
+  <arg name="camera_type" default="jetbot"/>
+  <arg name="config" default="$(find workshop)/config/face_control.yaml"/>
+  <arg name="posenet_config" default="$(find posenet)/config/posenet_node.yaml"/>
+  <arg name="model_path" default=""/>             <!-- your own pose model; empty = the shipped MoveNet -->
+  <arg name="web_video" default="true"/>          <!-- start web_video_server -->
+  <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
+  <arg name="web_address" default="0.0.0.0"/>
+  <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+
+  <group unless="$(arg sim)">
+    <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
+      <param name="camera_type" value="$(arg camera_type)"/>
+    </node>
+  </group>
+  <group if="$(arg sim)">
+    <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="world" value="$(arg world)"/>
+      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="plot" value="$(arg plot)"/>
+    </include>
+  </group>
+
+  <group if="$(arg web_video)">
+    <node pkg="web_video_server" type="web_video_server" name="web_video_server">
+      <param name="port" value="$(arg web_port)"/>
+      <param name="address" value="$(arg web_address)"/>
+    </node>
+  </group>
+
+  <node pkg="posenet" type="posenet_ros_node.py" name="posenet_node" output="screen">
+    <rosparam file="$(arg posenet_config)" command="load"/>
+    <param name="model_path" value="$(arg model_path)"/>
+  </node>
+
+  <node pkg="workshop" type="face_control.py" name="face_control" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+  </node>
+
+  <group if="$(arg with_controller)">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+      <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
+    </node>
+  </group>
+</launch>
