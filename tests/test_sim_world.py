@@ -153,3 +153,24 @@ def test_a_malformed_world_file_gives_a_clear_error(tmp_path):
         load_world(str(bad))
     with pytest.raises(WorldError, match="not found"):
         load_world("no_such_world")
+
+
+def test_trajectory_plot_png_shows_the_path(tmp_path):
+    from sim_bot.plot import save_trajectory_plot
+    world = load_world("empty_room")
+    sim = Simulation(world, make_model("jetbot"))
+    for _ in range(300):
+        sim.set_command(0.5, 0.0, 0.05)
+        sim.step(0.01)
+    sim.reset()                                  # a second run is drawn too, after a break
+    for _ in range(100):
+        sim.set_command(-0.5, 0.0, 0.0)
+        sim.step(0.01)
+    path = save_trajectory_plot(world, FloorMap(world), sim, str(tmp_path / "sub" / "plot.png"))
+    img = cv2.imread(path)
+    assert img is not None and img.shape[0] > 300 and img.shape[1] > 300
+    # matplotlib's tab:blue (31, 119, 180) draws the robot's path.
+    blue = (np.abs(img[:, :, 0].astype(int) - 180) < 25) & (np.abs(img[:, :, 1].astype(int) - 119) < 25) \
+        & (np.abs(img[:, :, 2].astype(int) - 31) < 25)
+    assert blue.sum() > 200
+    assert any(math.isnan(p[1]) for p in sim.trail)

@@ -4,6 +4,10 @@ import os
 import numpy as np
 
 
+def world_start(sim):
+    return sim.start_pose
+
+
 def save_trajectory_plot(world, floor_map, sim, path):
     """Writes a PNG of the world map (floor, lines, walls, boxes), the robot's path and the
     targets' paths. path: output file (its folder is created)."""
@@ -23,7 +27,7 @@ def save_trajectory_plot(world, floor_map, sim, path):
         ax.fill(c[:, 0], c[:, 1], color=np.array(box.color_bgr[::-1]) / 255.0, alpha=0.9)
     trail = np.asarray(sim.trail)
     ax.plot(trail[:, 1], trail[:, 2], color="tab:blue", lw=2, label="robot")
-    ax.plot(trail[0, 1], trail[0, 2], "o", color="tab:green", label="start")
+    ax.plot(world_start(sim)[0], world_start(sim)[1], "o", color="tab:green", label="start")
     ax.plot(trail[-1, 1], trail[-1, 2], "s", color="tab:red", label="end")
     for name, pts in sim.target_trails.items():
         pts = np.asarray(pts)

@@ -45,8 +45,15 @@ class Simulation:
         self._motion_start_s = {t.name: (0.0 if t.start == "auto" else None)
                                 for t in self.world.targets}
         self._gesture = None            # (target name, start time)
-        self.trail = [(0.0,) + self.robot_pose]
-        self.target_trails = {t.name: [(t.x0, t.y0)] for t in self.world.targets}
+        # Trails survive a reset (the plot shows every run), separated by a NaN break.
+        nan = float("nan")
+        old_trail = getattr(self, "trail", [])
+        old_targets = getattr(self, "target_trails", {})
+        self.trail = (old_trail + [(nan, nan, nan, nan)] if old_trail else []) + \
+            [(0.0,) + self.robot_pose]
+        self.target_trails = {
+            t.name: (old_targets[t.name] + [(nan, nan)] if t.name in old_targets else []) +
+            [(t.x0, t.y0)] for t in self.world.targets}
         self._next_trail_s = self.trail_period_s
 
     def set_command(self, linear_x, linear_y=0.0, angular_z=0.0):
