@@ -172,6 +172,7 @@ class RosmasterControllerTest(unittest.TestCase):
         entry = wait_for(lambda: self.board.first_frame(frame, t_plug), 5.0)
         self.assertTrue(entry, "driving did not resume after re-plugging")
         print("driving resumed %.2f s after the port came back" % (entry["t"] - t_plug))
+        self.assertLess(entry["t"] - t_plug, 2.0)            # one retry period (1 s) + margin
         errors = self.rosout.errors()
         self.assertTrue(any("cannot open serial port %s" % self.board.link in e for e in errors))
         self.assertLess(len(errors), 10, "error log is not throttled: %s" % errors)

@@ -229,6 +229,9 @@ class _SerialDriver(Driver):
         self._log = LogThrottle(log, clock)
         self._clock = clock
         self._state_lock = threading.Lock()
+        # Held while choosing and writing the current command, so a reconnect can never write
+        # an older command after a newer one (e.g. the old motion after the watchdog's stop).
+        self._send_lock = threading.Lock()
         self._current = self._stop_bytes()
         kwargs = {"serial_factory": serial_factory} if serial_factory else {}
         self.link = ReconnectingSerial(port, baudrate, on_data=self._on_data,
@@ -245,11 +248,14 @@ class _SerialDriver(Driver):
     def _on_connect(self):
         # Whatever the board did before (it may have been power-cycled, or kept the last motion
         # from before the unplug), it now gets the command that is current: stop if none.
-        self.link.write(self._current)
+        with self._send_lock:
+            self.link.write(self._current)
 
     def _send(self, frame):
-        self._current = frame
-        if not self.link.write(frame):
+        with self._send_lock:
+            self._current = frame
+            sent = self.link.write(frame)
+        if not sent:
             self._log("warn", "serial port %s not connected: command not sent" % self.link.port,
                       key="notsent", period_s=5.0)
 
@@ -257,7 +263,8 @@ class _SerialDriver(Driver):
         self._send(self._stop_bytes())
 
     def refresh(self):
-        self.link.write(self._current)
+        with self._send_lock:
+            self.link.write(self._current)
 
     def close(self):
         self.link.close()

@@ -136,7 +136,7 @@ class ReconnectingSerial(object):
                 self.connects += 1
                 self._log.reset("open")
                 self._log("info", "serial port %s connected at %d baud" % (self.port, self.baudrate))
-                self._on_connect()
+                self._call(self._on_connect)
                 continue
             try:
                 data = ser.read(max(1, ser.in_waiting))
@@ -144,4 +144,12 @@ class ReconnectingSerial(object):
                 self._lost(ser, exc)
                 continue
             if data:
-                self._on_data(data)
+                self._call(self._on_data, data)
+
+    def _call(self, callback, *args):
+        # A bug in a driver's callback must not end the thread that keeps the port alive.
+        try:
+            callback(*args)
+        except Exception as exc:
+            self._log("error", "serial port %s: handler %s failed: %r" % (
+                self.port, getattr(callback, "__name__", callback), exc), key="cb", period_s=10.0)
