@@ -1,0 +1,140 @@
+"""Follow the Leader (SPEC 5.1): the AI driver's control law, without ROS.
+
+The robot turns so that the target's box is centred, and drives so that the box has a desired
+size (a box that is too small means the target is far away):
+
+    error_px        = center_x - width / 2
+    angular.z       = -angular_gain * error_px
+    bbox_size_px    = (size_x + size_y) / 2
+    desired_size_px = desired_size_fraction * width
+    linear.x        = -linear_gain * (bbox_size_px - desired_size_px)
+
+then both are clamped to their limits. On the JetBot, linear.x and angular.z are motor values
+(left = x - z, right = x + z, each in [-1, 1]), not m/s and rad/s.
+
+Fixed against the original workshop script (which kept the same interface):
+  - a detection with an empty `results` list is skipped instead of crashing;
+  - no image size yet (or a zero one) -> stop, instead of computing with width 0;
+  - several matching detections -> one target (the one nearest the last target's position if
+    it was seen recently, else the largest box), so the robot gets one command per frame instead
+    of one per person (jitter);
+  - stale detections (older than stale_timeout_s) -> stop.
+
+    law = FollowLeaderLaw(target_id=1)
+    law.set_image_size(640, 480)
+    cmd = law.update([Candidate(1, 0.9, 400, 240, 120, 300)], now_s=12.0)
+    cmd.linear_x, cmd.angular_z, cmd.reason
+"""
+import collections
+import math
+
+# One detection as the law sees it: class id, score 0..1, box centre and size in image pixels.
+Candidate = collections.namedtuple("Candidate", "class_id score center_x_px center_y_px size_x_px size_y_px")
+
+# What the law decided: the command, the chosen target (or None) and a short reason for logs.
+Command = collections.namedtuple("Command", "linear_x angular_z target reason")
+
+# The constants of the original workshop script.
+ORIGINAL_ANGULAR_GAIN = 0.0005   # per px of horizontal error
+ORIGINAL_LINEAR_GAIN = 0.0009    # per px of box-size error
+ORIGINAL_DESIRED_SIZE_FRACTION = 0.4
+
+
+def _clamp(value, limit):
+    return max(-limit, min(limit, value))
+
+
+def _finite(*values):
+    return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
+
+
+class FollowLeaderLaw:
+    """The AI driver's proportional follow law with target selection and safety stops.
+
+    target_id: class id to follow (SSD COCO list, 1 = person).
+    angular_gain: angular.z per px of horizontal error (original 0.0005).
+    linear_gain: linear.x per px of box-size error (original 0.0009).
+    desired_size_fraction: desired (size_x + size_y) / 2 as a fraction of the image width (0.4).
+    max_linear, max_angular: limits of |linear.x| and |angular.z| (motor units on the JetBot).
+    max_reverse: limit of a backward linear.x (the target came too close), >= 0.
+    min_score: detections below this score are ignored (detectnet already applies its threshold).
+    stale_timeout_s: detections older than this stop the robot.
+    reacquire_radius_px: a candidate within this distance of the last target's centre keeps being
+    followed; farther ones count as a different target (then the largest box wins).
+    memory_s: how long the last target's position is remembered for that choice.
+    """
+
+    def __init__(self, target_id=1, angular_gain=ORIGINAL_ANGULAR_GAIN, linear_gain=ORIGINAL_LINEAR_GAIN,
+                 desired_size_fraction=ORIGINAL_DESIRED_SIZE_FRACTION, max_linear=0.5, max_angular=0.5,
+                 max_reverse=0.3, min_score=0.0, stale_timeout_s=1.0, reacquire_radius_px=120.0,
+                 memory_s=1.0):
+        self.target_id = int(target_id)
+        self.angular_gain = float(angular_gain)
+        self.linear_gain = float(linear_gain)
+        self.desired_size_fraction = float(desired_size_fraction)
+        self.max_linear = abs(float(max_linear))
+        self.max_angular = abs(float(max_angular))
+        self.max_reverse = abs(float(max_reverse))
+        self.min_score = float(min_score)
+        self.stale_timeout_s = float(stale_timeout_s)
+        self.reacquire_radius_px = float(reacquire_radius_px)
+        self.memory_s = float(memory_s)
+        self.image_width_px = 0
+        self.image_height_px = 0
+        self._last_target = None      # Candidate
+        self._last_target_s = None    # time it was seen
+
+    def set_image_size(self, width_px, height_px):
+        """From /image_size. Returns False (and keeps the old size) for non-positive sizes."""
+        if not _finite(width_px, height_px) or width_px <= 0 or height_px <= 0:
+            return False
+        self.image_width_px, self.image_height_px = int(width_px), int(height_px)
+        return True
+
+    def choose_target(self, candidates, now_s):
+        """The one candidate to follow among those of target_id (None if there is none)."""
+        matching = [c for c in candidates
+                    if c.class_id == self.target_id and _finite(*c[1:]) and c.score >= self.min_score
+                    and c.size_x_px > 0 and c.size_y_px > 0]
+        if not matching:
+            return None
+        last = self._last_target
+        if last is not None and now_s - self._last_target_s <= self.memory_s:
+            def dist(c):
+                return math.hypot(c.center_x_px - last.center_x_px, c.center_y_px - last.center_y_px)
+            nearest = min(matching, key=dist)
+            if dist(nearest) <= self.reacquire_radius_px:
+                return nearest
+        return max(matching, key=lambda c: c.size_x_px * c.size_y_px)
+
+    def update(self, candidates, now_s, stamp_s=None):
+        """Command for one detection message.
+
+        candidates: Candidates of the message (any class); now_s: current time (s);
+        stamp_s: the detection's image stamp (s), or None/0 when unknown.
+        """
+        if self.image_width_px <= 0:
+            return Command(0.0, 0.0, None, "no image size yet")
+        if stamp_s and self.stale_timeout_s > 0 and now_s - stamp_s > self.stale_timeout_s:
+            return Command(0.0, 0.0, None, "detections %.2f s old" % (now_s - stamp_s))
+        target = self.choose_target(candidates, now_s)
+        if target is None:
+            return Command(0.0, 0.0, None, "no target (class %d) in view" % self.target_id)
+        self._last_target, self._last_target_s = target, now_s
+        linear, angular = self.control(target)
+        return Command(linear, angular, target, "following")
+
+    def control(self, target):
+        """(linear.x, angular.z) for one target: the original law, then the limits."""
+        width = float(self.image_width_px)
+        error_px = target.center_x_px - width / 2.0
+        angular = -self.angular_gain * error_px
+        bbox_size_px = (target.size_x_px + target.size_y_px) / 2.0
+        desired_size_px = self.desired_size_fraction * width
+        linear = -self.linear_gain * (bbox_size_px - desired_size_px)
+        linear = min(self.max_linear, max(-self.max_reverse, linear))
+        return linear, _clamp(angular, self.max_angular)
+
+    def timed_out(self, last_message_s, now_s):
+        """True when no detection message arrived for stale_timeout_s (the detector died)."""
+        return last_message_s is None or now_s - last_message_s > self.stale_timeout_s

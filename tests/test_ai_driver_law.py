@@ -1,0 +1,115 @@
+"""Follow the Leader's control law (workshop.ai_driver_law), without ROS."""
+import math
+
+import pytest
+
+from workshop.ai_driver_law import Candidate, FollowLeaderLaw
+
+W, H = 640, 480
+
+
+def person(cx, size_x, size_y=None, score=0.8, cy=240.0, class_id=1):
+    return Candidate(class_id, score, float(cx), cy, float(size_x), float(size_y if size_y is not None else size_x))
+
+
+def original_law(**kw):
+    """The law with the original script's constants and no limits in the way."""
+    law = FollowLeaderLaw(target_id=1, angular_gain=0.0005, linear_gain=0.0009,
+                          desired_size_fraction=0.4, max_linear=10, max_angular=10, max_reverse=10, **kw)
+    law.set_image_size(W, H)
+    return law
+
+
+def test_the_original_formulas_give_the_original_numbers():
+    law = original_law()
+    cmd = law.update([person(cx=420, size_x=100, size_y=200)], now_s=1.0)
+    # error = 420 - 320 = 100 px -> angular = -0.05; bbox 150 px vs desired 256 px -> +0.0954
+    assert cmd.angular_z == pytest.approx(-0.05)
+    assert cmd.linear_x == pytest.approx(0.0009 * (256 - 150))
+    assert cmd.reason == "following"
+
+
+def test_target_right_of_centre_turns_clockwise_and_a_far_target_drives_forward():
+    law = original_law()
+    right = law.update([person(cx=600, size_x=80)], 1.0)
+    left = law.update([person(cx=40, size_x=80)], 1.1)
+    assert right.angular_z < 0 < left.angular_z
+    assert right.linear_x > 0 and left.linear_x > 0
+
+
+def test_a_centred_target_of_the_desired_size_gives_zero_and_a_too_close_one_backs_up():
+    law = original_law()
+    held = law.update([person(cx=320, size_x=256)], 1.0)
+    assert held.linear_x == pytest.approx(0.0) and held.angular_z == pytest.approx(0.0)
+    close = law.update([person(cx=320, size_x=400)], 1.1)
+    assert close.linear_x == pytest.approx(-0.0009 * (400 - 256))
+
+
+def test_limits_clamp_both_axes_and_reverse_separately():
+    law = FollowLeaderLaw(angular_gain=0.01, linear_gain=0.05, max_linear=0.4, max_angular=0.3,
+                          max_reverse=0.1)
+    law.set_image_size(W, H)
+    far_left = law.update([person(cx=0, size_x=10)], 1.0)
+    assert (far_left.linear_x, far_left.angular_z) == (pytest.approx(0.4), pytest.approx(0.3))
+    too_close = law.update([person(cx=640, size_x=600)], 1.1)
+    assert (too_close.linear_x, too_close.angular_z) == (pytest.approx(-0.1), pytest.approx(-0.3))
+
+
+def test_no_image_size_yet_stops_instead_of_using_width_zero():
+    law = FollowLeaderLaw()
+    cmd = law.update([person(cx=500, size_x=100)], 1.0)
+    assert (cmd.linear_x, cmd.angular_z, cmd.target) == (0.0, 0.0, None)
+    assert "image size" in cmd.reason
+    assert law.set_image_size(0, 480) is False and law.set_image_size(float("nan"), 480) is False
+    assert law.update([person(cx=500, size_x=100)], 1.0).linear_x == 0.0
+
+
+def test_no_matching_detection_stops_and_other_classes_are_ignored():
+    law = original_law()
+    assert law.update([], 1.0)[:2] == (0.0, 0.0)
+    dog = person(cx=500, size_x=100, class_id=18)
+    cmd = law.update([dog], 1.1)
+    assert cmd[:3] == (0.0, 0.0, None) and "no target" in cmd.reason
+    law_dog = original_law()
+    law_dog.target_id = 18
+    assert law_dog.update([dog], 1.2).angular_z < 0
+
+
+def test_bad_boxes_are_ignored_not_followed():
+    law = original_law()
+    for bad in (person(cx=float("nan"), size_x=100), person(cx=300, size_x=float("inf")),
+                person(cx=300, size_x=0), person(cx=300, size_x=-5)):
+        cmd = law.update([bad], 1.0)
+        assert cmd[:3] == (0.0, 0.0, None)
+        assert all(math.isfinite(v) for v in cmd[:2])
+
+
+def test_one_target_is_chosen_among_several_people_the_largest_first_then_the_nearest_to_it():
+    law = original_law()
+    small_left, big_right = person(cx=100, size_x=80), person(cx=500, size_x=200)
+    first = law.update([small_left, big_right], 1.0)
+    assert first.target == big_right
+    # next frame: the followed person moved a little and shrank; a new bigger person appears left
+    moved = person(cx=520, size_x=150)
+    newcomer = person(cx=150, size_x=260)
+    second = law.update([newcomer, moved], 1.1)
+    assert second.target == moved
+    # after memory_s without seeing the target, the largest is taken again
+    third = law.update([newcomer, person(cx=520, size_x=150)], 3.0)
+    assert third.target == newcomer
+
+
+def test_stale_detections_stop_the_robot():
+    law = original_law(stale_timeout_s=0.5)
+    fresh = law.update([person(cx=500, size_x=100)], now_s=10.0, stamp_s=9.8)
+    assert fresh.angular_z != 0.0
+    stale = law.update([person(cx=500, size_x=100)], now_s=10.0, stamp_s=9.2)
+    assert stale[:2] == (0.0, 0.0) and "old" in stale.reason
+    assert law.timed_out(None, 10.0)
+    assert not law.timed_out(9.7, 10.0) and law.timed_out(9.4, 10.0)
+
+
+def test_min_score_filters_weak_detections():
+    law = original_law(min_score=0.6)
+    assert law.update([person(cx=500, size_x=100, score=0.55)], 1.0).target is None
+    assert law.update([person(cx=500, size_x=100, score=0.65)], 1.1).target is not None
