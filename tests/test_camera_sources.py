@@ -188,3 +188,18 @@ def test_a_source_that_stops_delivering_is_reopened(tmp_path):
     assert loop.reopens >= 2
     assert len(frames) >= 6 and all(f.shape == (24, 32, 3) for f in frames)
     assert any("stopped delivering frames; reopening" in txt for lvl, txt in logs if lvl == "warn")
+
+
+def test_a_live_source_faster_than_fps_is_thinned_to_the_requested_rate(tmp_path):
+    """A looping video read unpaced delivers frames as fast as it can, like a fast camera."""
+    path = str(tmp_path / "fast.avi")
+    writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*"MJPG"), 30, (64, 48))
+    for i in range(10):
+        writer.write(np.full((48, 64, 3), 10 * i, np.uint8))
+    writer.release()
+    stamps = []
+    source = OpenCvSource(path, "fast camera", loop=True, paced=False)
+    loop = CaptureLoop(source, lambda f, t: stamps.append(t), lambda *a: None, fps=20, width=64, height=48)
+    run_loop(loop, 1.5)
+    rate_hz = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+    assert abs(rate_hz - 20.0) < 2.0, rate_hz

@@ -146,6 +146,9 @@ class TestWebVideoServer(unittest.TestCase):
         self.assertEqual(self.get("/no/such/page")[0], 404)
         self.assertEqual(self.get("/stream?topic=/wvs_test/pattern&type=vp8")[0], 404)
         self.assertEqual(self.get("/stream_viewer?topic=/wvs_test/pattern&type=h264")[0], 404)
+        status, _, body = self.get("/stream?topic=/rosout")
+        self.assertEqual(status, 404)
+        self.assertIn(b"rosgraph_msgs/Log, not a sensor_msgs/Image", body)
 
     def test_stream_viewer_shows_the_picture_in_headless_chromium(self):
         chromium = shutil.which("chromium") or "/usr/bin/chromium"

@@ -390,5 +390,13 @@ class CaptureLoop:
                 continue
             failures = 0
             self.backoff.reset()
+            if not self.source.paced and self.period_s > 0:
+                # A live camera faster than the requested rate is thinned to it: a frame more
+                # than a quarter period ahead of schedule is read (keeping the driver's buffer
+                # fresh) but not published.
+                now = self.clock()
+                if now < next_due - 0.25 * self.period_s:
+                    continue
+                next_due = max(next_due + self.period_s, now - self.period_s)
             self.frames += 1
             self.on_frame(shape_frame(frame, self.width, self.height, self.flip), capture_time_s)

@@ -51,6 +51,10 @@ def client_closed(sock):
         return True
 
 
+class NotAnImage(Exception):
+    """The topic exists with a type we cannot stream (text names the type)."""
+
+
 class ServerConfig:
     """Tunables of the HTTP side; times in seconds, sizes in bytes."""
 
@@ -109,6 +113,8 @@ class VideoRequestHandler(BaseHTTPRequestHandler):
             return
         try:
             route(query)
+        except NotAnImage as exc:
+            self._error(404, str(exc))
         except BadRequest as exc:
             self._error(400, str(exc))
         except (BrokenPipeError, ConnectionResetError, socket.timeout):
@@ -123,7 +129,11 @@ class VideoRequestHandler(BaseHTTPRequestHandler):
             kind = (query.get("type") or ["mjpeg"])[0].strip().lower() or "mjpeg"
             if kind not in STREAM_TYPES:
                 return topic, None
-        return self.server.app.resolve(topic), StreamOptions.from_query(query)
+        topic = self.server.app.resolve(topic)
+        wrong = self.server.app.wrong_type(topic)
+        if wrong:
+            raise NotAnImage(wrong)
+        return topic, StreamOptions.from_query(query)
 
     def _index(self, query):
         app = self.server.app
@@ -240,12 +250,16 @@ class VideoHttpServer(ThreadingHTTPServer):
 class VideoServerApp:
     """Everything the handlers need: the hub, topic listing/resolution, config, logging.
 
-    list_image_topics() -> sorted list of image topic names; resolve(name) -> full topic name.
+    list_image_topics() -> sorted list of image topic names; resolve(name) -> full topic name;
+    wrong_type(name) -> None, or a text when the topic is published with a type that is not an
+    image (a topic nobody publishes yet is fine: it may come).
     """
 
-    def __init__(self, hub, list_image_topics, resolve=None, config=None, log=None):
+    def __init__(self, hub, list_image_topics, resolve=None, config=None, log=None,
+                 wrong_type=None):
         self.hub = hub
         self.list_image_topics = list_image_topics
+        self.wrong_type = wrong_type or (lambda name: None)
         self.resolve = resolve or (lambda name: name if name.startswith("/") else "/" + name)
         self.config = config or ServerConfig()
         self.log = log or (lambda level, text: None)
