@@ -60,7 +60,8 @@ def test_query_defaults_are_those_of_the_reference_server():
 
 
 @pytest.mark.parametrize("query", [dict(quality="high"), dict(quality=0), dict(quality=101),
-                                   dict(width="nan"), dict(width=100000), dict(height=-5)])
+                                   dict(width="nan"), dict(width="inf"), dict(width=100000),
+                                   dict(height=-5)])
 def test_unusable_query_values_are_bad_requests(query):
     with pytest.raises(BadRequest):
         options(**query)

@@ -61,7 +61,7 @@ class StreamOptions:
                 return default
             try:
                 value = int(float(values[0]))
-            except ValueError:
+            except (ValueError, OverflowError):  # "high", "nan", "inf"
                 raise BadRequest("parameter %s=%r is not a number" % (name, values[0]))
             if value != -1 and not low <= value <= high:
                 raise BadRequest("parameter %s=%d is outside %d..%d" % (name, value, low, high))
