@@ -3,6 +3,7 @@
 
 Thin ROS wrapper around camera_publish.sources.CaptureLoop; see the package README for params.
 """
+import os
 import threading
 
 import rospy
@@ -27,7 +28,7 @@ class CameraPublisherNode:
         self.stop_event = threading.Event()
         self.source, soft_flip = make_source(
             self.camera_type, width=self.width, height=self.height, fps=self.fps, flip=self.flip,
-            device=device, path=get_param("~file", "", str),
+            device=device, path=self.file_param(device),
             pipeline=get_param("~pipeline", "", str), url=get_param("~url", "", str),
             loop=get_param("~loop", True, bool), sensor_id=get_param("~sensor_id", 0, int),
             capture_width=get_param("~capture_width", 1640, int, minimum=1),
@@ -49,6 +50,17 @@ class CameraPublisherNode:
         rospy.on_shutdown(self.stop_event.set)
         rospy.loginfo("camera_publisher: %s, %dx%d at %.1f fps, flip %d",
                       self.source.name, self.width, self.height, self.fps, self.flip)
+
+    @staticmethod
+    def file_param(device):
+        """~file, or the names people also try (~path, ~video, ~filename, a file as ~device)."""
+        for name in ("~file", "~path", "~video", "~filename"):
+            value = get_param(name, "", str)
+            if value:
+                return value
+        if isinstance(device, str) and not device.startswith("/dev/") and os.path.isfile(device):
+            return device
+        return ""
 
     @staticmethod
     def log(level, text):
