@@ -174,7 +174,10 @@ def test_network_size_keeps_the_aspect_ratio_in_multiples_of_32():
 
 def test_unknown_model_name_lists_the_built_in_ones():
     with pytest.raises(ValueError, match="movenet_multipose"):
-        resolve_model_path("resnet18-body")
+        resolve_model_path("resnet18-hand")
+    # The reference's body model names select the shipped body model.
+    assert resolve_model_path("resnet18-body") == resolve_model_path("movenet_multipose")
+    assert resolve_model_path("movenet_multipose").endswith("movenet_multipose.onnx")
     assert resolve_model_path("whatever", "/tmp/my.onnx") == "/tmp/my.onnx"
 
 
@@ -215,3 +218,14 @@ def test_a_torchscript_model_runs_through_the_torch_backend(tmp_path):
     # 640 -> 256 px: one network pixel is 2.5 frame pixels.
     assert math.hypot(x - 500.0, y - 100.0) <= 3.0
     assert people[0].keypoint("left_eye", 0.3) is None
+
+
+def test_a_missing_or_broken_model_file_is_a_clear_error_naming_it(tmp_path):
+    from morbot_common.inference import ModelLoadError
+    missing = str(tmp_path / "nope.onnx")
+    with pytest.raises(ModelLoadError, match="nope.onnx"):
+        PoseEstimator.from_params(model_path=missing)
+    broken = tmp_path / "broken.onnx"
+    broken.write_bytes(b"not a model")
+    with pytest.raises(ModelLoadError, match="broken.onnx"):
+        PoseEstimator.from_params(model_path=str(broken))

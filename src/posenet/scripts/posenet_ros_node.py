@@ -2,7 +2,8 @@
 """posenet_ros_node.py (node name in launch files: posenet_node): 2D poses of the people the
 camera sees.
 
-Subscribes /camera/image_raw (sensor_msgs/Image); publishes /pose_estimations/info
+Subscribes ~input_topic (default /camera/image_raw, sensor_msgs/Image in bgr8, rgb8, bgra8,
+rgba8 or mono8); publishes /pose_estimations/info
 (posenet/Pose2DArray, one per processed frame, with the input header; empty arrays when nobody
 is seen or the frame cannot be read) and /pose_estimations/overlay (bgr8, keypoints and skeleton;
 rendered only while someone subscribes). Frames arriving while the network is busy are dropped
@@ -17,7 +18,7 @@ from morbot_common.frame_worker import NewestOnlyWorker
 from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
-from posenet.estimator import DEFAULT_MODEL, PoseEstimator
+from posenet.estimator import DEFAULT_MODEL, MODEL_ALIASES, PoseEstimator
 from posenet.keypoints import KEYPOINT_NAMES
 from posenet.messages import people_to_msg
 from posenet.msg import Pose2DArray
@@ -33,6 +34,7 @@ class PoseNetNode:
         model_path = get_param("~model_path", "", str)
         self.threshold = get_param("~threshold", 0.3, float, 0.0, 1.0)
         person_threshold = get_param("~person_threshold", 0.2, float, 0.0, 1.0)
+        input_topic = get_param("~input_topic", "/camera/image_raw", str)
         flags_text = get_param("~overlay_flags", DEFAULT_OVERLAY_FLAGS, str)
         self.flags, unknown = parse_overlay_flags(flags_text)
         if unknown:
@@ -40,6 +42,10 @@ class PoseNetNode:
                           "boxes, none)", ", ".join(unknown))
         if not self.flags:
             self.flags, _ = parse_overlay_flags(DEFAULT_OVERLAY_FLAGS)
+        alias = MODEL_ALIASES.get(model_name.strip().lower().replace("-", "_"))
+        if alias and not model_path:
+            rospy.loginfo("posenet: model_name %s is the reference's TensorRT model; using %s",
+                          model_name, alias)
         try:
             self.estimator = PoseEstimator.from_params(
                 model_name=model_name, model_path=model_path,
@@ -54,16 +60,17 @@ class PoseNetNode:
             rospy.logfatal("posenet: cannot load the pose model: %s", exc)
             raise SystemExit(1)
         model = self.estimator.model
-        rospy.loginfo("posenet: %s (%s), keypoint threshold %.2f, overlay %s", model.path,
-                      model.backend, self.threshold, ",".join(sorted(self.flags)))
+        rospy.loginfo("posenet: %s (%s), keypoint threshold %.2f, input %s, overlay %s", model.path,
+                      model.backend, self.threshold, input_topic, ",".join(sorted(self.flags)))
         # Like the reference nodes put their class labels on the parameter server.
         rospy.set_param("~keypoint_names", list(KEYPOINT_NAMES))
 
         self.info_pub = rospy.Publisher("/pose_estimations/info", Pose2DArray, queue_size=2)
         self.overlay_pub = rospy.Publisher("/pose_estimations/overlay", Image, queue_size=1)
         self.worker = NewestOnlyWorker(self.process, name="posenet", on_error=self.on_error)
-        self._stats_last = (rospy.get_time(), 0)
-        self.sub = rospy.Subscriber("/camera/image_raw", Image, self.worker.submit,
+        self._stats_last = (rospy.get_time(), 0, 0.0)
+        # buff_size: rospy's default 64 kB would queue a 900 kB frame in pieces, i.e. old frames.
+        self.sub = rospy.Subscriber(input_topic, Image, self.worker.submit,
                                     queue_size=1, buff_size=2 ** 24)
 
     def process(self, msg):
@@ -71,7 +78,9 @@ class PoseNetNode:
         try:
             bgr = image_to_bgr(msg)
         except (UnsupportedEncoding, BadImage) as exc:
-            rospy.logwarn_throttle(LOG_PERIOD_S, "posenet: skipping frame: %s" % exc)
+            rospy.logerr_throttle(LOG_PERIOD_S, "posenet: cannot use the frame on %s: %s"
+                                  % (self.sub.resolved_name, exc))
+            # Nobody can be seen in an unreadable frame: consumers stop rather than act on old news.
             self.info_pub.publish(people_to_msg([], self.threshold, msg.header))
             return
         try:
@@ -93,12 +102,14 @@ class PoseNetNode:
 
     def _log_stats(self):
         now = rospy.get_time()
-        last_t, last_n = self._stats_last
+        last_t, last_n, last_busy = self._stats_last
         if now - last_t >= STATS_PERIOD_S:
-            n = self.worker.processed
-            rospy.loginfo("posenet: %.1f frames/s processed, %d dropped so far",
-                          (n - last_n) / max(now - last_t, 1e-6), self.worker.dropped)
-            self._stats_last = (now, n)
+            n, busy = self.worker.processed, self.worker.busy_s
+            frames = max(n - last_n, 1)
+            rospy.loginfo("posenet: %.1f frames/s, %.1f ms per frame, %d dropped so far",
+                          (n - last_n) / max(now - last_t, 1e-6), 1000.0 * (busy - last_busy) / frames,
+                          self.worker.dropped)
+            self._stats_last = (now, n, busy)
 
     def shutdown(self):
         self.sub.unregister()

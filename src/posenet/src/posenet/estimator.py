@@ -14,6 +14,7 @@ multiple of 32 (MoveNet needs multiples of 32): 640x480 -> 256x192.
 import math
 import os
 
+import cv2
 import numpy as np
 
 from morbot_common.inference import letterbox, load_model
@@ -26,6 +27,13 @@ MODELS_DIR = os.path.join(PACKAGE_DIR, "models")
 BUILTIN_MODELS = {
     "movenet_multipose": "movenet_multipose.onnx",
 }
+# The reference node's (jetson-inference poseNet) body models are TensorRT engines that cannot
+# run here; their names select the shipped body model so that existing launch files still work.
+MODEL_ALIASES = {
+    "resnet18_body": "movenet_multipose",
+    "densenet121_body": "movenet_multipose",
+    "movenet": "movenet_multipose",
+}
 DEFAULT_MODEL = "movenet_multipose"
 _DTYPES = {"int32": np.int32, "uint8": np.uint8, "float32": np.float32}
 
@@ -36,9 +44,11 @@ def resolve_model_path(model_name, model_path=""):
     if model_path:
         return os.path.expanduser(model_path)
     name = (model_name or DEFAULT_MODEL).strip().lower().replace("-", "_")
+    name = MODEL_ALIASES.get(name, name)
     if name not in BUILTIN_MODELS:
-        raise ValueError("unknown posenet model_name %r (built in: %s; or set model_path)"
-                         % (model_name, ", ".join(sorted(BUILTIN_MODELS))))
+        raise ValueError("unknown posenet model_name %r (built in: %s; aliases: %s; or set model_path)"
+                         % (model_name, ", ".join(sorted(BUILTIN_MODELS)),
+                            ", ".join(sorted(a.replace("_", "-") for a in MODEL_ALIASES))))
     return os.path.join(MODELS_DIR, BUILTIN_MODELS[name])
 
 
@@ -106,12 +116,21 @@ class PoseEstimator:
                              % (None if bgr is None else bgr.shape,))
         h, w = bgr.shape[:2]
         net_w, net_h = network_size(w, h, self.fixed_wh, self.input_size_px)
-        padded, scale, pad_x, pad_y = letterbox(bgr, (net_w, net_h), pad_value=0)
-        rgb = padded[:, :, ::-1]
+        # Shrinking 640x480 to 256x192 with INTER_AREA (a non-integer ratio) costs ~1.6 ms, a
+        # tenth of the network's time. Halving with pyrDown (Gaussian, so no aliasing) while the
+        # ratio is below 1/2, then bilinear, gives the same input for ~0.5 ms.
+        src, factor = bgr, 1.0
+        while (min(net_w / float(src.shape[1]), net_h / float(src.shape[0])) < 0.5
+               and src.shape[0] % 2 == 0 and src.shape[1] % 2 == 0):
+            src = cv2.pyrDown(src)
+            factor *= 0.5
+        padded, scale, pad_x, pad_y = letterbox(src, (net_w, net_h), pad_value=0,
+                                                interpolation=cv2.INTER_LINEAR)
+        rgb = cv2.cvtColor(padded, cv2.COLOR_BGR2RGB)
         if self.input_layout == "nchw":
             rgb = rgb.transpose(2, 0, 1)
-        blob = np.ascontiguousarray(rgb[None], dtype=self.input_dtype)
-        return blob, (net_w, net_h), (scale, pad_x, pad_y)
+        blob = np.ascontiguousarray(rgb[None]).astype(self.input_dtype, copy=False)
+        return blob, (net_w, net_h), (scale * factor, pad_x, pad_y)
 
     def estimate(self, bgr):
         """People in the frame (posenet.people.Person, input-image pixels), main person first.

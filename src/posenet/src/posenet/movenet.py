@@ -58,7 +58,9 @@ def decode_movenet(outputs, net_size_wh, letterbox, image_size_wh, keypoint_thre
     img_w, img_h = image_size_wh
     people = []
     if kind == "multi":
-        rows = arr
+        # Most of the 6 candidates are empty: drop them before any per-person work.
+        person_scores = arr[:, NUM_COCO_KEYPOINTS * 3 + 4]
+        rows = arr[np.isfinite(person_scores) & (person_scores >= person_threshold)]
     else:
         rows = [None]
     for row in rows:
