@@ -4,6 +4,7 @@
 - the launch file's node (file source: test/data/quadrants_400x300.png, 15 fps, 320x240)
   publishes at the requested rate (+-10 %), bgr8, the right size and picture, and /image_size;
 - a missing webcam gives one error naming the device and costs almost no CPU while retrying;
+- an unknown camera_type is one clear error, and the node stays up;
 - a missing file keeps being retried and streams as soon as it appears;
 - a network stream (MJPEG over HTTP) that dies mid-run is reopened when it comes back.
 The extra nodes are started here (rosrun, own process group, killed at the end).
@@ -179,6 +180,21 @@ class TestCameraPublisher(unittest.TestCase):
             self.assertEqual(images.snapshot(), [], "no garbage frame is ever published")
         finally:
             images.close()
+            node.stop()
+
+    def test_2b_an_unknown_camera_type_is_a_clear_error_and_the_node_stays_up(self):
+        node = Node("cam_bad_type", {"camera_type": "kinect"},
+                    remaps=[("camera/image_raw", "/bad/image_raw"), ("image_size", "/bad/image_size")])
+        try:
+            deadline = time.time() + 15.0
+            while "kinect" not in node.output() and time.time() < deadline:
+                time.sleep(0.1)
+            time.sleep(1.0)
+            errors = [l for l in node.output().splitlines() if "ERROR" in l]
+            self.assertEqual(len(errors), 1, node.output())
+            self.assertIn("unknown camera_type 'kinect'", errors[0])
+            self.assertTrue(node.alive(), "a typo in a launch file must not crash-loop the node")
+        finally:
             node.stop()
 
     def test_3_a_missing_file_is_retried_and_streams_once_it_appears(self):
