@@ -49,8 +49,10 @@ def _sim_worlds():
               ("dark floor, camera tilted 12 deg", seg_fixtures.lava_world(floor_bgr=(70, 75, 80),
                                                                           tilt_deg=12.0))]
     from sim_bot.world import list_worlds, load_world
-    if "lava_corridor" in list_worlds():
-        worlds.append(("lava_corridor", load_world("lava_corridor")))
+    # shipped worlds: the TFINL one, and rooms where the floor runs up to walls
+    for name in ("lava_corridor", "empty_room", "line_dead_end"):
+        if name in list_worlds():
+            worlds.append((name, load_world(name)))
     return worlds
 
 

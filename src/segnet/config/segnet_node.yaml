@@ -11,10 +11,10 @@ ref_width_frac: 0.4           # reference region width, fraction of the image wi
 ref_height_frac: 0.12         # reference region height above the bottom, fraction of the height
 ref_bottom_offset_frac: 0.0   # rows skipped at the bottom (e.g. the robot's own bumper in view)
 grow_lightness_step: 9.0      # largest lightness jump between neighbouring floor pixels (Lab units, 0 = no growing)
-grow_chroma_step: 4.0         # largest chroma (a, b) jump between neighbouring floor pixels
+grow_chroma_step: 3.0         # largest chroma (a, b) jump between neighbouring floor pixels
 shadow_tolerance: 0.7         # relative darkening still counted as floor (shadows), 0..0.9
 highlight_tolerance: 0.15     # relative brightening still counted as floor (light spots), 0..1
-chroma_tolerance_bins: 1.5    # how far the floor's tint may drift (histogram bins of 8 Lab units)
+chroma_tolerance_bins: 1.0    # how far the floor's tint may drift (histogram bins of 8 Lab units)
 hist_blur_bins: 0.8           # smoothing of the floor histogram along lightness and texture
 min_likelihood: 0.05          # a pixel is floor candidate above this share of the model's peak...
 sensitivity: 0.97             # ...or when as likely as this share of the reference pixels (higher = more floor)

@@ -69,7 +69,7 @@ class AppearanceConfig:
         self.work_width_px = 160
         self.blur_px = 3
         self.grow_lightness_step = 9.0
-        self.grow_chroma_step = 4.0
+        self.grow_chroma_step = 3.0
         self.ref_width_frac = 0.4
         self.ref_height_frac = 0.12
         self.ref_bottom_offset_frac = 0.0
@@ -81,7 +81,7 @@ class AppearanceConfig:
         self.shadow_tolerance = 0.7
         self.highlight_tolerance = 0.15
         self.hist_blur_bins = 0.8
-        self.chroma_tolerance_bins = 1.5
+        self.chroma_tolerance_bins = 1.0
         self.min_likelihood = 0.05
         self.sensitivity = 0.97
         self.model_rate = 0.1
@@ -251,12 +251,14 @@ class AppearanceFloorSegmenter:
         step = (float(self.cfg.grow_lightness_step), float(self.cfg.grow_chroma_step),
                 float(self.cfg.grow_chroma_step))
         flags = 4 | cv2.FLOODFILL_MASK_ONLY | (2 << 8)
-        ys = np.unique(np.linspace(y0, y1 - 1, 3).astype(int))
-        xs = np.unique(np.linspace(x0, x1 - 1, 9).astype(int))
-        for y in ys:
-            for x in xs:
-                if fill[y + 1, x + 1] == 0:  # a candidate not reached yet
-                    cv2.floodFill(self._lab, fill, (int(x), int(y)), 0, step, step, flags)
+        # Seeds: a grid over the reference region, and the whole bottom row (the floor the robot
+        # stands on reaches the bottom of the image, also beside the reference region).
+        seeds = [(int(x), int(y)) for y in np.unique(np.linspace(y0, y1 - 1, 3).astype(int))
+                 for x in np.unique(np.linspace(x0, x1 - 1, 9).astype(int))]
+        seeds += [(int(x), h - 1) for x in range(0, w, 2)]
+        for x, y in seeds:
+            if fill[y + 1, x + 1] == 0:  # a candidate not reached yet
+                cv2.floodFill(self._lab, fill, (x, y), 0, step, step, flags)
         return (fill[1:-1, 1:-1] == 2).astype(np.uint8)
 
     def _classify(self, model, threshold, index, full_size, fresh):
