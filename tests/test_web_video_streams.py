@@ -156,7 +156,7 @@ def test_a_client_waiting_before_the_topic_exists_gets_the_first_frame():
     hub.close()
 
 
-def test_mono8_and_rgb8_topics_stream_and_bad_encodings_are_reported_not_fatal():
+def test_mono8_and_rgb8_topics_stream_and_unknown_encodings_are_reported_not_fatal():
     bus = LocalTopics()
     logs = []
     hub = StreamHub(bus.subscribe, bus.unsubscribe, log=lambda lvl, txt: logs.append((lvl, txt)))
@@ -168,13 +168,29 @@ def test_mono8_and_rgb8_topics_stream_and_bad_encodings_are_reported_not_fatal()
     out = decode(stream.wait_newer(0, 0.1)[0])
     assert out[20, 10].max() < 10 and out[20, 50].min() > 245
     bad = array_to_image(np.zeros((4, 4, 3), np.uint8))
-    bad.encoding = "32FC1"
+    bad.encoding = "yuv422"
     bus.publish("/mask", bad)
     assert wait_until(lambda: len(logs) == 1)
-    assert logs[0][0] == "warn" and "32FC1" in logs[0][1]
+    assert logs[0][0] == "warn" and "yuv422" in logs[0][1]
     rgb = array_to_image(quadrants()[:, :, ::-1].copy(), encoding="rgb8")
     bus.publish("/mask", rgb)
     assert wait_until(lambda: stream.seq == 2)
     out = decode(stream.wait_newer(1, 0.1)[0])
     assert np.abs(out[30, 40].astype(int) - (0, 0, 255)).max() < 20  # still red after rgb->bgr
     hub.close()
+
+
+def test_depth_images_stream_as_grey_scaled_to_their_maximum():
+    from sensor_msgs.msg import Image
+    from web_video_server.streams import image_to_display_bgr
+
+    depth_m = np.array([[0.0, 1.0, 2.0, np.nan], [4.0, np.inf, 2.0, 1.0]], np.float32)
+    msg = Image(height=2, width=4, encoding="32FC1", is_bigendian=0, step=16, data=depth_m.tobytes())
+    grey = image_to_display_bgr(msg)[:, :, 0]
+    assert grey.tolist() == [[0, 63, 127, 0], [255, 0, 127, 63]]
+    mm = np.array([[0, 500], [1000, 250]], ">u2")
+    msg = Image(height=2, width=2, encoding="16UC1", is_bigendian=1, step=4, data=mm.tobytes())
+    assert image_to_display_bgr(msg)[:, :, 2].tolist() == [[0, 127], [255, 63]]
+    msg.data = msg.data[:3]
+    with pytest.raises(ValueError):
+        image_to_display_bgr(msg)

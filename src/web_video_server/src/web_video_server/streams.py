@@ -20,11 +20,34 @@ import time
 import numpy as np
 
 from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import image_to_bgr
+from morbot_common.image_codec import BadImage, image_to_bgr
 
 MAX_OUTPUT_SIDE_PX = 4096
 STREAM_TYPES = ("mjpeg",)
 _FALSE_WORDS = ("0", "false", "no", "off")
+
+
+# Single-channel numeric images (depth, distance maps) shown as grey, scaled like the reference
+# server scales float images: 0 -> black, the frame's largest finite value -> white.
+_SCALAR_TYPES = {"32FC1": "f4", "64FC1": "f8", "16UC1": "u2", "mono16": "u2", "16SC1": "i2"}
+
+
+def image_to_display_bgr(msg):
+    """Any streamable sensor_msgs/Image -> BGR uint8: image_codec's encodings as they are,
+    32FC1/64FC1/16UC1/mono16/16SC1 scaled to grey (NaN/inf -> black). Raises ValueError."""
+    if msg.encoding not in _SCALAR_TYPES:
+        return image_to_bgr(msg)
+    dtype = np.dtype(_SCALAR_TYPES[msg.encoding]).newbyteorder(">" if msg.is_bigendian else "<")
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    if h <= 0 or w <= 0 or step < w * dtype.itemsize or len(msg.data) < step * h:
+        raise BadImage("%s image %dx%d (step %d) does not match its %d data bytes"
+                       % (msg.encoding, w, h, step, len(msg.data)))
+    rows = np.frombuffer(msg.data, np.uint8, count=step * h).reshape(h, step)[:, :w * dtype.itemsize]
+    values = np.ascontiguousarray(rows).view(dtype).reshape(h, w).astype(np.float64)
+    values[~np.isfinite(values)] = 0.0
+    top = values.max()
+    grey = np.clip(values * (255.0 / top), 0, 255) if top > 0 else np.zeros_like(values)
+    return np.repeat(grey.astype(np.uint8)[:, :, None], 3, axis=2)
 
 
 class BadRequest(ValueError):
@@ -160,7 +183,7 @@ class TopicFeed:
         streams = [s for s in self.hub.streams_of(self) if s.source_msg is not msg]
         if not streams:
             return
-        bgr = image_to_bgr(msg)  # once per message, shared by every stream key
+        bgr = image_to_display_bgr(msg)  # once per message, shared by every stream key
         stamp = getattr(getattr(msg, "header", None), "stamp", None)
         stamp_s = stamp.to_sec() if hasattr(stamp, "to_sec") else time.time()
         for stream in streams:
