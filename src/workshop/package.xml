@@ -17,6 +17,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-paho-mqtt</exec_depend>
   <exec_depend>mosquitto</exec_depend>
+  <exec_depend>detectnet</exec_depend>
   <exec_depend>sim_bot</exec_depend>
   <exec_depend>jetbot_control_node</exec_depend>
   <test_depend>rostest</test_depend>
