@@ -56,7 +56,7 @@ def bench_processing(frames):
     rng = np.random.default_rng(0)
     msgs = [array_to_image(realistic_frame(rng, s)) for s in range(-60, 60, 12)]
     results = {}
-    for roi in (0.5, 0.0):
+    for roi in (0.8, 0.0):
         detector, _ = detector_from_color("yellow", roi_top_fraction=roi)
         controller = LineController()
         times, draw_times = [], []
@@ -120,7 +120,7 @@ def bench_latency(seconds):
         if not rosgraph.is_master_online():
             print("latency: roscore did not come up; skipped")
             return None
-        procs.append(subprocess.Popen(["rosrun", "workshop", "line_follow.py", "_roi_top_fraction:=0.5"],
+        procs.append(subprocess.Popen(["rosrun", "workshop", "line_follow.py"],
                                       env=env, start_new_session=True,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         import rospy

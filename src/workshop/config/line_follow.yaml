@@ -20,7 +20,7 @@ max_angular_z: 1.0
 
 # Region of interest: only rows below this fraction of the image height are searched
 # (0 = whole frame as the workshop; 0.5 = lower half: steer by the line just ahead).
-roi_top_fraction: 0.5
+roi_top_fraction: 0.8
 # Pipeline constants of the workshop.
 blur_ksize_px: 5
 erode_iterations: 2

@@ -18,7 +18,7 @@ kp: 0.001
 damping: 1.0
 linear_speed: 0.15
 max_angular_z: 1.0
-roi_top_fraction: 0.5
+roi_top_fraction: 0.8
 blur_ksize_px: 5
 erode_iterations: 2
 dilate_iterations: 2

@@ -34,7 +34,7 @@ def read_line_params(default_color=DEFAULT_COLOR):
     hsv_ranges = rospy.get_param("~hsv_ranges", [])
     detector, warnings = detector_from_color(
         line_color, hsv_ranges,
-        roi_top_fraction=get_param("~roi_top_fraction", 0.5, float, 0.0, 0.95),
+        roi_top_fraction=get_param("~roi_top_fraction", 0.8, float, 0.0, 0.95),
         blur_ksize_px=get_param("~blur_ksize_px", 5, int, 1, 31),
         erode_iterations=get_param("~erode_iterations", 2, int, 0, 20),
         dilate_iterations=get_param("~dilate_iterations", 2, int, 0, 20),
