@@ -153,7 +153,7 @@ def test_a_photo_billboard_appears_upright_and_unmirrored():
     x1, y1 = np.floor(pix.max(axis=0)).astype(int) - 2
     crop = img[y0:y1, x0:x1].astype(float)
     photo = load_photo("astronaut")
-    full = cv2.resize(photo, (int(pix[:, 0].ptp()), int(pix[:, 1].ptp())), interpolation=cv2.INTER_AREA)
+    full = cv2.resize(photo, (int(np.ptp(pix[:, 0])), int(np.ptp(pix[:, 1]))), interpolation=cv2.INTER_AREA)
     ox, oy = x0 - int(np.round(pix[:, 0].min())), y0 - int(np.round(pix[:, 1].min()))
     ref = full[oy:oy + crop.shape[0], ox:ox + crop.shape[1]].astype(float)
     diff = np.abs(crop - ref).mean()

@@ -23,7 +23,8 @@ gesture_period: 1.0        # s per open-close
 gesture_count: 3
 gesture_amplitude: 0.6     # fraction of the billboard width
 # Camera: each world sets its own mount (height_m, tilt_deg, ...); uncomment to override all.
-# camera_width: 640        # px
+# image_width: 640         # px
+# image_height: 480        # px
 # camera_height: 0.10      # m above the floor
 # camera_tilt: 20.0        # deg, positive = looking down
 # camera_hfov: 62.0        # deg

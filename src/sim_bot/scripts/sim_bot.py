@@ -102,8 +102,8 @@ class SimBotNode:
                               gesture_amplitude=get_param("~gesture_amplitude", 0.6, float, 0.0))
 
         cam_spec = dict(self.world.camera)
-        for key in ("width_px", "height_px"):
-            cam_spec[key] = get_param("~camera_" + key.replace("_px", ""), int(cam_spec[key]), int, 16)
+        for key, name in (("width_px", "image_width"), ("height_px", "image_height")):
+            cam_spec[key] = get_param("~" + name, int(cam_spec[key]), int, 16, 4096)
         for key, name in (("hfov_deg", "camera_hfov"), ("height_m", "camera_height"),
                           ("tilt_deg", "camera_tilt"), ("forward_m", "camera_forward")):
             cam_spec[key] = get_param("~" + name, float(cam_spec[key]), float)
@@ -130,7 +130,7 @@ class SimBotNode:
                                          Image,
                                          queue_size=1)
         self.pub_size = rospy.Publisher(get_param("~image_size_topic", "/image_size", str),
-                                        Int32MultiArray, queue_size=1)
+                                        Int32MultiArray, queue_size=1, latch=True)
         self.pub_odom = rospy.Publisher("/odom", Odometry, queue_size=5)
         self.pub_scan = rospy.Publisher("/scan", LaserScan, queue_size=2)
         self.pub_state = rospy.Publisher("~state", String, queue_size=5)
@@ -340,9 +340,8 @@ class SimBotNode:
                         return            # shutting down mid-publish
             next_physics = t0 + (self.sim.t_s - sim_t0) + self.physics_dt
             next_due = min([next_physics] + [s.due for s in schedules.values() if s.period])
-            delay = next_due - time.monotonic()
-            if delay > 0:
-                time.sleep(min(delay, 0.05))
+            # Always yield a little, even when behind: never a busy loop.
+            time.sleep(min(max(next_due - time.monotonic(), 0.001), 0.05))
 
     def shutdown(self):
         if self.plot_path:

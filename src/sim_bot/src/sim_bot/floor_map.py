@@ -41,8 +41,7 @@ class FloorMap:
         w = int(math.floor((x1 - x0) / res)) + 1
         h = int(math.floor((y1 - y0) / res)) + 1
         tile_px = max(8, int(round(world.floor_texture_tile_m / res)))
-        lava_default = (40, 70, 210)
-        outside = world.floor_bgr if world.floor_kind == "floor" else lava_default
+        outside = world.floor_bgr
         self.outside_bgr = tuple(int(c) for c in outside)
         self.image = _textured(outside, world.floor_texture, world.floor_texture_contrast,
                                (h, w), tile_px)

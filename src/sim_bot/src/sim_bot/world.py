@@ -34,6 +34,7 @@ DEFAULT_CAMERA = {
     "height_px": 480,
 }
 DEFAULT_FLOOR_BGR = (175, 190, 200)      # light warm grey: outside every line colour's HSV range
+DEFAULT_LAVA_BGR = (40, 70, 210)         # orange-red
 DEFAULT_WALL_BGR = (215, 200, 170)
 DEFAULT_SKY_BGR = (235, 225, 215)
 
@@ -247,7 +248,10 @@ class World:
 
         floor = spec.get("floor") or {}
         self.floor_kind = str(floor.get("kind", "floor"))     # what lies outside all regions
-        self.floor_bgr = _bgr(floor.get("color"), DEFAULT_FLOOR_BGR, "floor.color")
+        if self.floor_kind not in ("floor", "lava"):
+            raise WorldError("%s: floor.kind must be floor or lava" % source)
+        self.floor_bgr = _bgr(floor.get("color"), DEFAULT_FLOOR_BGR if self.floor_kind == "floor"
+                              else DEFAULT_LAVA_BGR, "floor.color")
         self.floor_texture = floor.get("texture", "gravel")
         self.floor_texture_contrast = _float(floor, "texture_contrast", 0.08, "floor")
         self.floor_texture_tile_m = _float(floor, "texture_tile_m", 0.6, "floor")
@@ -265,7 +269,7 @@ class World:
                 polygon = geometry.as_points(reg["polygon"])
             else:
                 raise WorldError("%s: needs `polygon` or `strip`" % where)
-            default = (40, 70, 210) if kind == "lava" else self.floor_bgr
+            default = DEFAULT_LAVA_BGR if kind == "lava" else DEFAULT_FLOOR_BGR
             self.regions.append(FloorRegion(kind, polygon, _bgr(reg.get("color"), default, where),
                                             reg.get("texture", self.floor_texture),
                                             _float(reg, "texture_contrast",
