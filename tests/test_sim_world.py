@@ -174,3 +174,23 @@ def test_trajectory_plot_png_shows_the_path(tmp_path):
         & (np.abs(img[:, :, 2].astype(int) - 31) < 25)
     assert blue.sum() > 200
     assert any(math.isnan(p[1]) for p in sim.trail)
+
+
+def test_waypoints_can_pause_and_take_their_own_speed():
+    from sim_bot.world import Target
+    t = Target({"name": "p", "x": 0.0, "y": 0.0, "motion": {
+        "speed_mps": 0.5,
+        "waypoints": [[1.0, 0.0, 0.5, 2.0],                       # 2 s there, then stand 2 s
+                      {"x": 1.0, "y": 1.0, "speed_mps": 0.25},    # 4 s north
+                      [1.0, 1.0, 0.5, 1.0]]}}, 0)                 # stand 1 s more
+    assert t.path_duration_s == pytest.approx(2.0 + 2.0 + 4.0 + 1.0)
+    x, y, yaw, moving = t.pose_at(1.0)
+    assert (x, y, moving) == (pytest.approx(0.5), 0.0, True) and yaw == pytest.approx(0.0)
+    x, y, yaw, moving = t.pose_at(3.0)                            # standing at (1, 0)
+    assert (x, y, moving) == (1.0, 0.0, False) and yaw == pytest.approx(0.0)
+    x, y, yaw, moving = t.pose_at(6.0)
+    assert (x, y, moving) == (1.0, pytest.approx(0.5), True) and yaw == pytest.approx(math.pi / 2)
+    x, y, yaw, moving = t.pose_at(8.5)                            # final pause, still facing north
+    assert (x, y, moving) == (1.0, 1.0, False) and yaw == pytest.approx(math.pi / 2)
+    with pytest.raises(WorldError, match="pauses"):
+        Target({"motion": {"waypoints": [[1.0, 0.0, 0.5, -1.0]]}}, 0)

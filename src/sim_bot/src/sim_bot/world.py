@@ -141,8 +141,9 @@ class Target:
     """A person (or object) of the world: a photo billboard for the camera and a cylinder for
     the LiDAR, with scripted motion.
 
-    Motion (`motion:` in the world file): `waypoints` [[x, y] or [x, y, speed_mps], ...] walked
-    from the home pose at `speed_mps` (default 0.5) unless a waypoint names its own speed;
+    Motion (`motion:` in the world file): `waypoints` walked from the home pose, each [x, y],
+    [x, y, speed_mps], [x, y, speed_mps, pause_s] or {x, y, speed_mps, pause_s}: walk there at
+    `speed_mps` (default: the motion's, 0.5), then stand pause_s seconds;
     `loop: true` walks back home and repeats; `start: auto` starts with the simulation,
     `start: manual` waits for the /sim_bot/start_motion service; `start_delay_s` delays either.
     `pose_at(t)` gives the pose t seconds after the motion was started.
@@ -169,19 +170,41 @@ class Target:
         self.start_delay_s = _float(motion, "start_delay_s", 0.0, where)
         self.loop = bool(motion.get("loop", False))
         speed = _float(motion, "speed_mps", 0.5, where)
-        legs = []       # (from_xy, to_xy, duration_s)
+        # Legs: (from_xy, to_xy, duration_s, heading_rad, walking). A pause is a leg that
+        # stays put, keeps the heading of the walk before it and does not count as moving.
+        legs = []
         prev = np.array([self.x0, self.y0])
+        heading = self.yaw0
         waypoints = list(motion.get("waypoints") or [])
         if self.loop and waypoints:
             waypoints.append([self.x0, self.y0])
         for wp in waypoints:
-            if len(wp) not in (2, 3):
-                raise WorldError("%s.motion.waypoints: [x, y] or [x, y, speed], got %r" % (where, wp))
-            leg_speed = float(wp[2]) if len(wp) == 3 else speed
-            if leg_speed <= 0:
-                raise WorldError("%s.motion: speeds must be positive" % where)
-            nxt = np.array([float(wp[0]), float(wp[1])])
-            legs.append((prev, nxt, float(np.linalg.norm(nxt - prev)) / leg_speed))
+            if isinstance(wp, dict):
+                xy = (wp.get("x"), wp.get("y"))
+                leg_speed = wp.get("speed_mps", speed)
+                pause = wp.get("pause_s", 0.0)
+            elif isinstance(wp, (list, tuple)) and len(wp) in (2, 3, 4):
+                xy = wp[:2]
+                leg_speed = wp[2] if len(wp) >= 3 else speed
+                pause = wp[3] if len(wp) == 4 else 0.0
+            else:
+                raise WorldError("%s.motion.waypoints: [x, y], [x, y, speed_mps], "
+                                 "[x, y, speed_mps, pause_s] or {x, y, speed_mps, pause_s}, got %r"
+                                 % (where, wp))
+            try:
+                nxt = np.array([float(xy[0]), float(xy[1])])
+                leg_speed, pause = float(leg_speed), float(pause)
+            except (TypeError, ValueError):
+                raise WorldError("%s.motion.waypoints: numbers expected, got %r" % (where, wp))
+            if not (leg_speed > 0 and pause >= 0 and np.all(np.isfinite(nxt))):
+                raise WorldError("%s.motion: speeds must be positive and pauses >= 0, got %r"
+                                 % (where, wp))
+            dist = float(np.linalg.norm(nxt - prev))
+            if dist > 0:
+                heading = math.atan2(nxt[1] - prev[1], nxt[0] - prev[0])
+                legs.append((prev, nxt, dist / leg_speed, heading, True))
+            if pause > 0:
+                legs.append((nxt, nxt, pause, heading, False))
             prev = nxt
         self.legs = legs
         self.path_duration_s = sum(leg[2] for leg in legs)
@@ -191,7 +214,9 @@ class Target:
         return self.path_duration_s > 0
 
     def pose_at(self, t_s):
-        """(x_m, y_m, yaw_rad, moving) t_s seconds after the motion was started (None: not)."""
+        """(x_m, y_m, yaw_rad, moving) t_s seconds after the motion was started (None: not).
+
+        yaw is the walking direction (the heading of the last walk while pausing or done)."""
         if t_s is None or not self.has_motion:
             return self.x0, self.y0, self.yaw0, False
         t = t_s - self.start_delay_s
@@ -200,15 +225,15 @@ class Target:
         if self.loop:
             t = t % self.path_duration_s
         elif t >= self.path_duration_s:
-            a, b, _ = self.legs[-1]
-            return float(b[0]), float(b[1]), math.atan2(b[1] - a[1], b[0] - a[0]), False
-        for a, b, dur in self.legs:
-            if t <= dur and dur > 0:
+            _, b, _, heading, _ = self.legs[-1]
+            return float(b[0]), float(b[1]), heading, False
+        for a, b, dur, heading, walking in self.legs:
+            if t <= dur:
                 p = a + (b - a) * (t / dur)
-                return float(p[0]), float(p[1]), math.atan2(b[1] - a[1], b[0] - a[0]), True
+                return float(p[0]), float(p[1]), heading, walking
             t -= dur
-        a, b, _ = self.legs[-1]
-        return float(b[0]), float(b[1]), math.atan2(b[1] - a[1], b[0] - a[0]), False
+        _, b, _, heading, _ = self.legs[-1]
+        return float(b[0]), float(b[1]), heading, False
 
 
 def gesture_width_scale(t_s, period_s=1.0, count=3, amplitude=0.6):
