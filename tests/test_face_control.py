@@ -4,7 +4,7 @@ import math
 import pytest
 
 from workshop.face_control_law import (FaceControlLaw, FaceControlParams, YawShiftPredictor,
-                                       face_x_px, magnitude_scale)
+                                       face_x_px, magnitude_scale, reached_by_dead_reckoning)
 
 
 def controlling_law(reference_x_px=320.0, **params):
@@ -147,5 +147,13 @@ def test_yaw_shift_predictor_integrates_the_commands_since_the_frame():
     assert pred.rotation_rad(10.1, 10.3) == pytest.approx(rot)
     assert pred.shift_px(10.1, 10.3) == pytest.approx(f * math.tan(rot))
     assert pred.shift_px(0.0, 10.3) == 0.0          # unstamped frame: no compensation
-    assert pred.shift_px(9.0, 10.3) == 0.0          # older than max_age_s
+    assert pred.shift_px(8.0, 10.3) == 0.0          # older than max_age_s (2 s)
     assert pred.shift_px(10.4, 10.3) == 0.0         # from the future
+
+
+def test_dead_reckoning_stops_in_the_deadzone_or_past_the_reference():
+    assert not reached_by_dead_reckoning(50.0, 20.0, 5.0)     # still on the way
+    assert reached_by_dead_reckoning(50.0, 4.0, 5.0)          # inside the deadzone
+    assert reached_by_dead_reckoning(50.0, -12.0, 5.0)        # went past the reference
+    assert reached_by_dead_reckoning(-50.0, 8.0, 5.0)
+    assert not reached_by_dead_reckoning(-50.0, -30.0, 5.0)

@@ -18,7 +18,7 @@ from std_msgs.msg import Int32MultiArray
 from morbot_common.ros_params import get_param
 from posenet.msg import Pose2DArray
 from workshop.face_control_law import (FACE_KEYPOINTS, FaceControlLaw, FaceControlParams,
-                                       YawShiftPredictor, face_x_px)
+                                       YawShiftPredictor, face_x_px, reached_by_dead_reckoning)
 
 LOG_PERIOD_S = 5.0
 
@@ -51,8 +51,10 @@ class FaceControlNode:
         self.predictor = YawShiftPredictor(
             yaw_rate_per_angular_z_radps=get_param("~yaw_rate_per_angular_z", 12.6, float, 0.0),
             focal_px=YawShiftPredictor.focal_from_hfov(self.image_width_px, self.hfov_deg),
-            max_age_s=get_param("~max_compensation_age_s", 0.5, float, 0.0))
+            max_age_s=get_param("~max_compensation_age_s", 2.0, float, 0.0, 10.0))
         self._lock = threading.Lock()
+        # (frame stamp s, measured face x px, movement px) behind the non-zero command in force
+        self._active = None
         self._last_msg_s = None
         self._stale_logged = False
         self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
@@ -61,6 +63,9 @@ class FaceControlNode:
         self.pose_topic = get_param("~pose_topic", "/pose_estimations/info", str)
         rospy.Subscriber(self.pose_topic, Pose2DArray, self.on_pose, queue_size=1)
         self._timer = rospy.Timer(rospy.Duration(0.2), self.watchdog)
+        rate_hz = get_param("~dead_reckoning_rate_hz", 50.0, float, 0.0, 1000.0)
+        if self.compensate and rate_hz > 0:
+            self._dr_timer = rospy.Timer(rospy.Duration(1.0 / rate_hz), self.dead_reckoning)
         rospy.on_shutdown(self.shutdown)
         p = self.params
         rospy.loginfo("face_control: waiting for posenet on %s; then %.1f s record phase, kp=%g ki=%g"
@@ -97,13 +102,18 @@ class FaceControlNode:
             n = min(len(names), len(points))
             current_x = face_x_px(names[:n], [k.x for k in points[:n]], self.params.keypoints)
             shift_px = 0.0
+            stamp_s = msg.header.stamp.to_sec()
+            measured_x = current_x
             if current_x is not None and self.compensate and self.law.phase == FaceControlLaw.CONTROL:
                 # The frame shows the face where it was at capture; the robot has turned since.
-                shift_px = self.predictor.shift_px(msg.header.stamp.to_sec(), now)
+                shift_px = self.predictor.shift_px(stamp_s, now)
                 current_x += shift_px
             was_recording = self.law.phase != FaceControlLaw.CONTROL
             angular_z = self.law.update(now, current_x)
             self.publish(angular_z, now)
+            self._active = None
+            if angular_z != 0.0 and self.compensate and self.predictor.usable(stamp_s, now):
+                self._active = (stamp_s, measured_x, self.law.last_movement_px)
         if was_recording and self.law.phase == FaceControlLaw.CONTROL:
             rospy.loginfo("face_control: reference x = %.1f px (mean of %d frames); controlling",
                           self.law.reference_x_px, len(self.law.samples_px))
@@ -119,6 +129,22 @@ class FaceControlNode:
                                        " movement %+.1f px, angular.z %+.4f"
                                        % (current_x, shift_px, self.law.last_movement_px, angular_z))
 
+    def dead_reckoning(self, _event):
+        """Between pose messages: stop as soon as the commands sent since the last frame have,
+        by prediction, brought the face into the deadzone (or past the reference), or when the
+        frame is too old to predict from. The next pose message takes over again."""
+        now = rospy.get_time()
+        with self._lock:
+            if self._active is None:
+                return
+            stamp_s, measured_x, movement_px = self._active
+            if self.predictor.usable(stamp_s, now):
+                predicted = self.law.movement_px(measured_x + self.predictor.shift_px(stamp_s, now))
+                if not reached_by_dead_reckoning(movement_px, predicted, self.params.deadzone_px):
+                    return
+            self._active = None
+            self.publish(0.0, now)
+
     def watchdog(self, _event):
         now = rospy.get_time()
         with self._lock:
@@ -126,6 +152,7 @@ class FaceControlNode:
             stale = last is None or now - last > self.input_timeout_s
             if stale:
                 self.law.pid.reset()
+                self._active = None
                 self.publish(0.0, now)
         if stale and last is not None and not self._stale_logged:
             rospy.logwarn("face_control: no pose message on %s for %.1f s, robot stopped"

@@ -3,7 +3,8 @@
 
 Checks the command values against hand computation (reference 320 px after the 5 s record
 phase; face at 270 px -> movement +50 -> 0.005 * 50 * min(50 / 100 * 0.5, 0.5) = 0.0625), and
-bad input: keypoints with NaN, names and keypoints of different lengths, no face keypoints,
+the stop between poses when the commands sent should already have brought the face back (dead
+reckoning), and bad input: keypoints with NaN, names and keypoints of different lengths, no face keypoints,
 unstamped messages, and posenet going silent -> zero Twist, and the node keeps working.
 """
 import threading
@@ -78,10 +79,26 @@ class FaceControlBadInputTest(unittest.TestCase):
         out = self.send(lambda: pose_msg(face(270.0)), 0.5)
         self.assertTrue(out)
         # The first answer is exact; later ones include the latency compensation of a ~ms old
-        # stamp, which is a fraction of a pixel here.
+        # stamp, which is a fraction of a pixel here. A zero may come between two poses when
+        # the commands sent since the last frame should already have brought the face back
+        # (dead reckoning; 45 px at ~420 px/s takes ~107 ms, about one pose period).
         self.assertAlmostEqual(out[0], 0.0625, places=6)
-        for z in out:
+        moving = [z for z in out if z != 0.0]
+        self.assertGreaterEqual(len(moving), len(out) // 2, out)
+        for z in moving:
             self.assertAlmostEqual(z, 0.0625, delta=0.003)
+
+        # Dead reckoning: one stamped pose 100 px off (angular.z 0.25, ~3 rad/s: the face should
+        # be back within ~60 ms) and then silence: the node stops long before the 1 s timeout.
+        time.sleep(0.3)
+        t0 = time.time()
+        self.pub.publish(pose_msg(face(220.0)))
+        time.sleep(0.5)
+        answers = [(tt - t0, z) for tt, z, _ in self.cmds if tt > t0]
+        self.assertTrue(answers and abs(answers[0][1] - 0.25) < 1e-6, answers)
+        stops = [dt for dt, z in answers if z == 0.0]
+        self.assertTrue(stops, "no stop after the predicted arrival: %s" % answers)
+        self.assertLess(stops[0] - answers[0][0], 0.25, answers)
         # Unstamped messages are not compensated: 100 px right -> -0.5 * 0.5 = -0.25 exactly.
         out = self.send(lambda: pose_msg(face(420.0), stamp=False), 0.5)
         self.assertTrue(out and all(abs(z + 0.25) < 1e-9 for z in out), out)

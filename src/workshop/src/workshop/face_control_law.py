@@ -23,6 +23,9 @@ Units: pixels of the input image for x, seconds for time, angular_z is the /cmd_
 YawShiftPredictor is the node's latency compensation: a pose message describes the frame as it
 was captured (header stamp), while the robot has kept turning on the commands sent since; the
 predictor integrates those commands to estimate how far the face has moved in the image since.
+The node also uses it between pose messages (reached_by_dead_reckoning): when the predicted
+face reaches the deadzone, it stops instead of holding the command until the next message, so a
+slow posenet (a few poses per second) does not make the robot swing past the face.
 """
 import math
 
@@ -132,6 +135,15 @@ class FaceControlLaw:
         return self.command(movement, now_s)
 
 
+def reached_by_dead_reckoning(commanded_movement_px, predicted_movement_px, deadzone_px):
+    """True when the command sent for commanded_movement_px has, by the predicted image shift,
+    brought the face into the deadzone or past the reference (the sign flipped): time to stop
+    and wait for the next pose instead of holding the command until it arrives."""
+    if abs(predicted_movement_px) < deadzone_px:
+        return True
+    return (predicted_movement_px > 0) != (commanded_movement_px > 0)
+
+
 class YawShiftPredictor:
     """How far (px) the commands sent since a frame was captured have moved a face in the image.
 
@@ -141,12 +153,11 @@ class YawShiftPredictor:
     A positive (counter-clockwise) turn moves what the camera sees to larger x.
     """
 
-    def __init__(self, yaw_rate_per_angular_z_radps=12.6, focal_px=532.5, max_age_s=0.5,
-                 history_s=2.0):
+    def __init__(self, yaw_rate_per_angular_z_radps=12.6, focal_px=532.5, max_age_s=2.0):
         self.k_radps = float(yaw_rate_per_angular_z_radps)
         self.focal_px = float(focal_px)
         self.max_age_s = float(max_age_s)
-        self.history_s = float(history_s)
+        self.history_s = self.max_age_s + 1.0   # commands kept: enough for the oldest usable frame
         self._commands = []  # (time_s, angular_z) from that time on, oldest first
 
     @staticmethod
@@ -174,10 +185,14 @@ class YawShiftPredictor:
                 total += az * (hi - lo)
         return total * self.k_radps
 
+    def usable(self, stamp_s, now_s):
+        """A stamp can be compensated: set, not in the future, at most max_age_s old."""
+        age = now_s - stamp_s
+        return stamp_s > 0.0 and 0.0 < age <= self.max_age_s
+
     def shift_px(self, stamp_s, now_s):
         """Image x shift (px) since a frame stamped stamp_s; 0 when the stamp is unusable
         (zero, in the future, or older than max_age_s: better no compensation than a wrong one)."""
-        age = now_s - stamp_s
-        if stamp_s <= 0.0 or age <= 0.0 or age > self.max_age_s:
+        if not self.usable(stamp_s, now_s):
             return 0.0
         return self.focal_px * math.tan(self.rotation_rad(stamp_s, now_s))
