@@ -1,7 +1,7 @@
 # Look Me In The Eyes rostest world: face_close's portrait (Grace Hopper, 0.6 m poster, face at
 # ~0.45 m height, 0.7 m ahead), which on /sim_bot/start_motion steps 0.2 m to the robot's left,
 # stands still, steps 0.4 m to the right, stands still, then walks straight away until the face
-# is too small to be seen. Standing still is a 0.5 mm creep leg (sim_bot's motion has no pause).
+# is too small to be seen.
 name: lmite_steps
 description: a face 0.7 m ahead that steps left, then right, then walks away (LMITE rostest)
 robot: jetbot
@@ -22,8 +22,6 @@ targets:
     motion:
       start: manual
       waypoints:
-        - [0.7, 0.2, 0.2]          # step left: 0.2 m at 0.2 m/s (1 s)
-        - [0.7, 0.2005, 0.000125]  # stand (4 s)
-        - [0.7, -0.2, 0.2]         # step right: 0.4 m at 0.2 m/s (2 s)
-        - [0.7, -0.2005, 0.000125] # stand (4 s)
+        - [0.7, 0.2, 0.2, 4.0]     # step left: 0.2 m at 0.2 m/s (1 s), stand 4 s
+        - [0.7, -0.2, 0.2, 4.0]    # step right: 0.4 m at 0.2 m/s (2 s), stand 4 s
         - [10.0, -0.2, 3.0]        # walk away (3.1 s)
