@@ -227,3 +227,19 @@ def test_preprocess_is_the_shared_letterbox_then_nanodet_normalisation():
     np.testing.assert_allclose(blob, ref, atol=1e-4)
     with pytest.raises(ValueError):
         nanodet.preprocess(np.zeros((480, 640), np.uint8))
+
+
+def test_detections_become_a_detection2darray_with_the_frame_header_and_one_result_each():
+    from std_msgs.msg import Header
+    from detectnet.messages import detections_to_msg
+    import rospy
+    header = Header(seq=7, stamp=rospy.Time(12, 345), frame_id="camera")
+    msg = detections_to_msg([Detection(1, 0.9, 10.0, 20.0, 110.0, 220.0),
+                             Detection(47, 0.6, 300.0, 300.0, 340.0, 360.0)], header)
+    assert msg.header.stamp == rospy.Time(12, 345) and msg.header.frame_id == "camera"
+    first = msg.detections[0]
+    assert [(r.id, r.score) for r in first.results] == [(1, 0.9)]
+    assert (first.bbox.center.x, first.bbox.center.y, first.bbox.size_x, first.bbox.size_y) == (60, 120, 100, 200)
+    assert first.header.frame_id == "camera"
+    assert msg.detections[1].results[0].id == 47
+    assert len(detections_to_msg([], header).detections) == 0

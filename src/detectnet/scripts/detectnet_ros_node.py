@@ -13,11 +13,11 @@ import sys
 
 import rospy
 from sensor_msgs.msg import Image
-from vision_msgs.msg import (BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesisWithPose,
-                             VisionInfo)
+from vision_msgs.msg import Detection2DArray, VisionInfo
 
 from detectnet.detector import DEFAULT_MODEL, Detector
 from detectnet.labels import ClassLabels
+from detectnet.messages import detections_to_msg
 from detectnet.overlay import draw_detections, parse_overlay_flags
 from morbot_common.frame_worker import NewestOnlyWorker
 from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
@@ -26,26 +26,6 @@ from morbot_common.ros_params import get_param
 
 LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
 STATS_PERIOD_S = 30.0  # how often the frame rate is logged
-
-
-def detections_to_msg(detections, header):
-    """Detection2DArray for a frame: one Detection2D per box, results[0] = its class and score."""
-    out = Detection2DArray()
-    out.header = header
-    for det in detections:
-        d = Detection2D()
-        d.header = header
-        hyp = ObjectHypothesisWithPose()
-        hyp.id = int(det.class_id)
-        hyp.score = float(det.score)
-        d.results.append(hyp)  # never empty: scenario code reads results[0]
-        d.bbox = BoundingBox2D()
-        d.bbox.center.x = det.center_x_px
-        d.bbox.center.y = det.center_y_px
-        d.bbox.size_x = det.width_px
-        d.bbox.size_y = det.height_px
-        out.detections.append(d)
-    return out
 
 
 class DetectNetNode:
