@@ -105,7 +105,7 @@ class FloorResult:
     full_size: (width, height) of the input image in pixels.
     """
 
-    __slots__ = ("floor_work", "centroid_px", "floor_fraction", "reason", "full_size")
+    __slots__ = ("floor_work", "centroid_px", "floor_fraction", "reason", "full_size", "_full")
 
     def __init__(self, floor_work, centroid_px, reason, full_size):
         self.floor_work = floor_work
@@ -113,11 +113,14 @@ class FloorResult:
         self.floor_fraction = float(floor_work.mean()) if floor_work.size else 0.0
         self.reason = reason
         self.full_size = full_size
+        self._full = None
 
     def floor_full(self):
-        """uint8 0/1 floor mask at the input image's resolution."""
-        w, h = self.full_size
-        return cv2.resize(self.floor_work, (w, h), interpolation=cv2.INTER_NEAREST)
+        """uint8 0/1 floor mask at the input image's resolution (computed once)."""
+        if self._full is None:
+            w, h = self.full_size
+            self._full = cv2.resize(self.floor_work, (w, h), interpolation=cv2.INTER_NEAREST)
+        return self._full
 
     def class_mask(self):
         """mono8 class mask at full resolution: FLOOR_CLASS_ID on the floor, 0 elsewhere."""
@@ -126,25 +129,27 @@ class FloorResult:
     def colour_mask(self):
         """bgr8 colour mask at full resolution: FLOOR_COLOUR_BGR on the floor, black elsewhere."""
         floor = self.floor_full()
-        out = np.zeros(floor.shape + (3,), np.uint8)
-        out[floor.astype(bool)] = FLOOR_COLOUR_BGR
-        return out
+        return cv2.merge([floor * np.uint8(c) for c in FLOOR_COLOUR_BGR])
 
     def overlay(self, bgr, alpha=0.45):
         """The input image with the floor tinted and the centroid marked (a new array)."""
-        floor = self.floor_full().astype(bool)
         out = bgr.copy()
-        if floor.any():
-            tint = np.array(FLOOR_COLOUR_BGR, np.float32)
-            out[floor] = (out[floor].astype(np.float32) * (1.0 - alpha) + tint * alpha).astype(np.uint8)
+        floor = self.floor_full()
+        if self.floor_fraction > 0:
+            tint = np.empty_like(bgr)
+            tint[:] = FLOOR_COLOUR_BGR
+            blended = cv2.addWeighted(bgr, 1.0 - alpha, tint, alpha, 0.0)
+            cv2.copyTo(blended, floor, out)
         if self.centroid_px is not None:
             c = (int(round(self.centroid_px[0])), int(round(self.centroid_px[1])))
             cv2.circle(out, c, 8, (0, 0, 255), -1)
             w, h = self.full_size
             cv2.line(out, (w // 2, h - 1), c, (0, 0, 255), 2)
         else:
-            cv2.putText(out, "no floor" + (": " + self.reason if self.reason else ""), (10, 30),
-                        cv2.FONT_HERSHEY_SIMPLEX, 0.7, (0, 0, 255), 2)
+            cv2.putText(out, "no floor", (10, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (0, 0, 255), 2)
+            if self.reason:
+                cv2.putText(out, self.reason[:90], (10, 55), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                            (0, 0, 255), 1)
         return out
 
 
