@@ -178,7 +178,7 @@ def test_unknown_model_name_lists_the_built_in_ones():
     # The reference's body model names select the shipped body model.
     assert resolve_model_path("resnet18-body") == resolve_model_path("movenet_multipose")
     assert resolve_model_path("movenet_multipose").endswith("movenet_multipose.onnx")
-    assert resolve_model_path("whatever", "/tmp/my.onnx") == "/tmp/my.onnx"
+    assert resolve_model_path("whatever", "my_models/pose.onnx") == "my_models/pose.onnx"
 
 
 def _brightest_spot_model(path):
