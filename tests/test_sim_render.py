@@ -172,3 +172,18 @@ def test_looking_up_shows_sky_above_the_horizon_row():
     assert horizon > 100
     assert np.all(img[: horizon - 1] == np.array(world.sky_bgr, dtype=np.uint8))
     assert not np.all(img[horizon + 5:] == np.array(world.sky_bgr, dtype=np.uint8))
+
+
+def test_a_photo_path_is_found_beside_the_world_file(tmp_path):
+    (tmp_path / "photos").mkdir()
+    cv2.imwrite(str(tmp_path / "photos" / "green.png"), np.full((80, 40, 3), (0, 255, 0), np.uint8))
+    world_file = tmp_path / "w.yaml"
+    world_file.write_text(
+        "name: w\nbounds: [-1, -2, 4, 2]\ncamera: {tilt_deg: 0}\n"
+        "floor: {color: [180, 180, 180], texture: none}\n"
+        "targets:\n  - {name: g, photo: photos/green.png, height_m: 0.4, x: 1.0, y: 0.0}\n")
+    world = load_world(str(world_file))
+    r = Renderer(world)
+    assert r.photo_size_m(world.targets[0]) == pytest.approx((0.2, 0.4))
+    img = r.render((0.0, 0.0, 0.0), [(world.targets[0], 1.0, 0.0, 1.0)])
+    assert tuple(img[240, 320]) == (0, 255, 0)

@@ -11,7 +11,7 @@ file(GLOB _node_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.py)
 if(_node_scripts)
   catkin_install_python(PROGRAMS ${_node_scripts} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

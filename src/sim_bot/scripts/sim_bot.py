@@ -338,6 +338,9 @@ class SimBotNode:
                         outputs[name]()
                     except rospy.ROSException:
                         return            # shutting down mid-publish
+                    except Exception as exc:  # one bad frame must not stop the simulation
+                        rospy.logerr_throttle(5.0, "sim_bot: %s output failed: %s: %s"
+                                              % (name, type(exc).__name__, exc))
             next_physics = t0 + (self.sim.t_s - sim_t0) + self.physics_dt
             next_due = min([next_physics] + [s.due for s in schedules.values() if s.period])
             # Always yield a little, even when behind: never a busy loop.

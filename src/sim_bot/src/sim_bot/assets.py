@@ -7,7 +7,8 @@ Photos (people billboards), BGR uint8:
                     (CC0 per scikit-image's data README), returned as 3 equal channels.
   * ``grace_hopper`` matplotlib's mpl-data/sample_data/grace_hopper.jpg: US Navy portrait of
                     Rear Admiral Grace Hopper (public domain, work of the US government).
-  * any other value is read as an image file path (relative paths: from the worlds folder).
+  * any other value is read as an image file path (relative paths: from the world file's
+    folder, then from sim_bot/worlds/).
 Textures (grayscale, CC0, scikit-image): ``gravel``, ``grass``, ``brick``.
 """
 import os
@@ -28,7 +29,11 @@ def _grace_hopper_path():
 
 
 def load_photo(name, base_dir=None):
-    """A photo by name (see module doc) or path, as a BGR uint8 array; raises ValueError."""
+    """A photo by name (see module doc) or path, as a BGR uint8 array; raises ValueError.
+
+    base_dir: a folder or a list of folders where relative paths are looked up, in order."""
+    if isinstance(base_dir, (list, tuple)):
+        base_dir = tuple(base_dir)
     key = (name, base_dir)
     if key in _PHOTO_CACHE:
         return _PHOTO_CACHE[key]
@@ -41,8 +46,14 @@ def load_photo(name, base_dir=None):
     elif name == "grace_hopper":
         img = cv2.imread(_grace_hopper_path(), cv2.IMREAD_COLOR)
     else:
-        path = name if os.path.isabs(name) or base_dir is None else os.path.join(base_dir, name)
-        img = cv2.imread(path, cv2.IMREAD_COLOR)
+        folders = base_dir if isinstance(base_dir, tuple) else (base_dir,)
+        candidates = [name] if os.path.isabs(name) or base_dir is None else \
+            [os.path.join(d, name) for d in folders if d]
+        img = None
+        for path in candidates:
+            if os.path.isfile(path):
+                img = cv2.imread(path, cv2.IMREAD_COLOR)
+                break
     if img is None or img.size == 0:
         raise ValueError("cannot load photo %r (known names: %s, or an image file)"
                          % (name, ", ".join(PHOTO_NAMES)))

@@ -15,6 +15,7 @@ centres; the principal point is the image centre ((W-1)/2, (H-1)/2); fx = fy = (
 Tilt is the downward pitch in degrees (negative looks up).
 """
 import math
+import os
 
 import cv2
 import numpy as np
@@ -174,7 +175,9 @@ class Renderer:
 
     def _photo_levels(self, name):
         if name not in self._photos:
-            levels = [load_photo(name, WORLDS_DIR)]
+            here = os.path.dirname(os.path.abspath(self.world.source)) \
+                if os.path.isfile(self.world.source) else None
+            levels = [load_photo(name, [here, WORLDS_DIR])]
             while min(levels[-1].shape[:2]) > 32:
                 levels.append(cv2.pyrDown(levels[-1]))
             self._photos[name] = levels

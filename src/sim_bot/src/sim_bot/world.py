@@ -22,8 +22,22 @@ import yaml
 from . import geometry
 from .kinematics import MODELS, normalize_angle
 
-WORLDS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                           "..", "..", "worlds"))
+
+
+def _worlds_dir():
+    """sim_bot/worlds beside the sources (devel space), else the installed package share."""
+    here = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                         "..", "..", "worlds"))
+    if os.path.isdir(here):
+        return here
+    try:
+        import rospkg
+        return os.path.join(rospkg.RosPack().get_path("sim_bot"), "worlds")
+    except Exception:  # no ROS environment: keep the source-tree guess for the error message
+        return here
+
+
+WORLDS_DIR = _worlds_dir()
 
 DEFAULT_CAMERA = {
     "height_m": 0.10,      # lens above the floor
