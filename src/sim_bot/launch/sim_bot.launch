@@ -9,6 +9,7 @@
   <arg name="camera_rate" default="30"/>          <!-- Hz -->
   <arg name="plot" default=""/>                   <!-- PNG path written at shutdown; empty = none -->
   <arg name="cmd_timeout" default="0.5"/>         <!-- s; older commands count as zero -->
+  <arg name="scan_front_angle" default="0"/>     <!-- deg: scan angle straight ahead (180: thesis robot) -->
   <arg name="output" default="log"/>
   <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="false">
     <rosparam command="load" file="$(find sim_bot)/config/sim_bot.yaml"/>
@@ -21,5 +22,6 @@
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="plot" value="$(arg plot)"/>
     <param name="cmd_timeout" value="$(arg cmd_timeout)"/>
+    <param name="scan_front_angle" value="$(arg scan_front_angle)"/>
   </node>
 </launch>
