@@ -104,3 +104,30 @@ def test_photos_without_people_give_nobody(estimator, name):
 
 def test_a_black_frame_gives_nobody(estimator):
     assert estimator.estimate(np.zeros((480, 640, 3), np.uint8)) == []
+
+
+def test_two_people_are_both_reported_with_the_larger_one_as_main_person(estimator):
+    from posenet.messages import people_to_msg
+    # Grace Hopper (larger, right) and the astronaut (smaller, left) in one 640x480 frame.
+    a_scale, g_scale = 0.55, 0.75
+    a = cv2.resize(astronaut_bgr(), None, fx=a_scale, fy=a_scale, interpolation=cv2.INTER_AREA)
+    g = cv2.resize(grace_hopper_bgr(), None, fx=g_scale, fy=g_scale, interpolation=cv2.INTER_AREA)
+    frame = np.full((480, 640, 3), 100, np.uint8)
+    a_off = (0, 480 - a.shape[0])
+    g_off = (640 - g.shape[1], 480 - g.shape[0])
+    frame[a_off[1]:, :a.shape[1]] = a
+    frame[g_off[1]:, g_off[0]:] = g
+    people = estimator.estimate(frame)
+    assert len(people) == 2
+    main, other = people
+    assert main.box_area_px2 > other.box_area_px2
+    for person, labels, scale, (ox, oy) in ((main, GRACE_HOPPER_FACE, g_scale, g_off),
+                                            (other, ASTRONAUT_FACE, a_scale, a_off)):
+        found = {n: person.keypoint(n, estimator.threshold) for n in labels}
+        assert all(v is not None for v in found.values()), found
+        assert_close(found, {n: (x * scale + ox, y * scale + oy) for n, (x, y) in labels.items()})
+    msg = people_to_msg(people, estimator.threshold)
+    assert [p.id for p in msg.people] == [0, 1]
+    nose = list(msg.keypoint_names).index("nose")
+    assert msg.keypoints[nose].x == pytest.approx(main.keypoint("nose", estimator.threshold)[0])
+    assert msg.people[1].bbox.center.x < 320 < msg.people[0].bbox.center.x
