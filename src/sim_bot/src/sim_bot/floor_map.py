@@ -16,15 +16,19 @@ from .assets import load_texture
 MAX_RASTER_PX = 4096      # per side; a bigger world gets a coarser raster
 
 
-def _textured(color_bgr, texture, contrast, shape, tile_px):
-    """An image of `shape` (h, w) filled with color_bgr modulated by a tiled texture."""
-    base = np.empty(shape + (3,), dtype=np.float32)
+def _textured(color_bgr, texture, contrast, shape, tile_px, rows=None, cols=None):
+    """color_bgr modulated by a texture tiled over a raster of `shape` (h, w); only the window
+    rows=(r0, r1), cols=(c0, c1) of it is returned (default: all), so textures line up."""
+    r0, r1 = rows or (0, shape[0])
+    c0, c1 = cols or (0, shape[1])
+    base = np.empty((r1 - r0, c1 - c0, 3), dtype=np.float32)
     base[:] = np.asarray(color_bgr, dtype=np.float32)
     tex = load_texture(texture)
     if tex is not None and contrast > 0:
         tile = cv2.resize(tex, (tile_px, tile_px), interpolation=cv2.INTER_AREA)
-        reps = (int(math.ceil(shape[0] / tile_px)), int(math.ceil(shape[1] / tile_px)))
-        tiled = np.tile(tile, reps)[:shape[0], :shape[1]]
+        rr = np.arange(r0, r1) % tile_px
+        cc = np.arange(c0, c1) % tile_px
+        tiled = tile[rr[:, None], cc[None, :]]
         base *= (1.0 + contrast * np.clip(tiled, -3.0, 3.0))[:, :, None]
     return np.clip(base, 0, 255).astype(np.uint8)
 
@@ -46,12 +50,20 @@ class FloorMap:
         self.image = _textured(outside, world.floor_texture, world.floor_texture_contrast,
                                (h, w), tile_px)
         for region in world.regions:
-            mask = np.zeros((h, w), dtype=np.uint8)
-            cv2.fillPoly(mask, [self.to_pixels(region.polygon, shift=4)], 255, cv2.LINE_AA, shift=4)
+            # Only the region's bounding box is blended (memory and time stay small).
+            pix = self.to_pixels(region.polygon)
+            c0, r0 = np.maximum(pix.min(axis=0) - 2, 0)
+            c1, r1 = np.minimum(pix.max(axis=0) + 3, [w, h])
+            if c1 <= c0 or r1 <= r0:
+                continue
+            mask = np.zeros((r1 - r0, c1 - c0), dtype=np.uint8)
+            local = self.to_pixels(region.polygon, shift=4) - np.array([c0, r0]) * 16
+            cv2.fillPoly(mask, [local.astype(np.int32)], 255, cv2.LINE_AA, shift=4)
             layer = _textured(region.color_bgr, region.texture, region.texture_contrast,
-                              (h, w), tile_px)
+                              (h, w), tile_px, rows=(r0, r1), cols=(c0, c1))
             alpha = (mask.astype(np.float32) / 255.0)[:, :, None]
-            self.image = (self.image * (1.0 - alpha) + layer * alpha).astype(np.uint8)
+            view = self.image[r0:r1, c0:c1]
+            view[:] = (view * (1.0 - alpha) + layer * alpha).astype(np.uint8)
         for line in world.lines:
             thickness = max(1, int(round(line.width_m / res)))
             cv2.polylines(self.image, [self.to_pixels(line.points, shift=4)], False,
