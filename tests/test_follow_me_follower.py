@@ -48,6 +48,23 @@ def test_motion_commands(name, angle, expected):
     assert out.led == fl.LED_GREEN
 
 
+def test_diagonal_motion_slows_for_what_is_in_the_direction_of_travel():
+    import math
+    import numpy as np
+    from workshop.follow_me.lidar import LidarSectors
+    angles = np.degrees(-math.pi + math.radians(1.0) * np.arange(360))
+    ranges = np.full(360, 5.0)
+    ranges[(angles > 25) & (angles < 45)] = 1.15  # a person ahead-left, outside the front sector
+    scan = LidarSectors().summarize(ranges, -math.pi, math.radians(1.0))
+    assert scan.d_front_m == 5.0
+    core = active_core(scan=scan)
+    out = drive(core, "left", 10, 0.1, scan)
+    # travelling at atan(0.4 / 0.6) = 34 deg: scaled by (1.15 - 0.5) / (1.8 - 0.5) = 0.5
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.3, 0.2))
+    out = drive(core, "right", 10, 0.2, scan)  # the other way is clear
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6, -0.4))
+
+
 def test_forward_speed_follows_the_front_distance():
     out = drive(active_core(), "forward", 0, 0.1, clear_scan(d_front=1.15))
     assert out.vx_mps == pytest.approx(0.3)
@@ -67,6 +84,22 @@ def test_backward_only_when_the_lidar_confirms_then_pause():
     assert core.step(1.6).is_zero                             # pause 0.5 s after backing
     core.on_scan(clear_scan(d_front=2.0), 2.05)
     assert core.step(2.05).vx_mps == pytest.approx(0.6)
+
+
+def test_backward_is_confirmed_by_something_close_anywhere_in_the_cameras_view():
+    import math
+    import numpy as np
+    from workshop.follow_me.lidar import LidarSectors
+    angles = np.degrees(-math.pi + math.radians(1.0) * np.arange(360))
+    ranges = np.full(360, 5.0)
+    ranges[(angles > -33) & (angles < -24)] = 0.55  # a person close, front-right
+    scan = LidarSectors().summarize(ranges, -math.pi, math.radians(1.0))
+    core = active_core(scan=scan)
+    assert core.on_command(Command("backward", 30), 0.1)[0]
+    ranges[(angles > -60) & (angles < -40)] = 0.55  # beside the robot instead: not in view
+    ranges[(angles > -33) & (angles < -24)] = 5.0
+    core = active_core(scan=LidarSectors().summarize(ranges, -math.pi, math.radians(1.0)))
+    assert not core.on_command(Command("backward", 30), 0.1)[0]
 
 
 def test_pause_after_stop():
@@ -122,6 +155,17 @@ def test_obstacle_rules():
         out = drive(active_core(), "forward", 0, 0.1, clear_scan(**blocked))
         assert (out.vx_mps, out.vy_mps) == pytest.approx((vx, vy)), blocked
         assert out.led == fl.LED_RED
+
+
+def test_near_side_obstacle_pushes_gently_away_while_moving_forward():
+    out = drive(active_core(), "right", 10, 0.1, clear_scan(right_near=True))
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6, 0.15))
+    out = drive(active_core(), "forward", 0, 0.1, clear_scan(left_near=True))
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6, -0.15))
+    out = drive(active_core(), "left", 10, 0.1, clear_scan(left_near=True, right_near=True))
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6, 0.0))  # a gap: straight through
+    out = drive(active_core(), "right", 20, 0.1, clear_scan(right_near=True))
+    assert (out.vy_mps, out.wz_rad_s) == pytest.approx((0.0, -0.5))  # rotating in place: unchanged
 
 
 def test_no_motion_without_a_fresh_scan():

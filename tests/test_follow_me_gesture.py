@@ -43,11 +43,11 @@ def test_walking_towards_the_camera_is_not_a_gesture():
 
 
 def test_oscillations_spread_over_more_than_the_window_do_not_count():
-    # One oscillation every 6 s: never three inside the 10 s window.
+    # One oscillation every 4 s: never three inside the 6 s window.
     widths = [70.0] * 12
     for _ in range(4):
-        widths += [120.0] * 8 + [70.0] * 64
-    assert feed(GestureDetector(window_s=10.0), widths) == []
+        widths += [120.0] * 8 + [70.0] * 40
+    assert feed(GestureDetector(window_s=6.0), widths) == []
 
 
 def test_arms_held_wide_for_long_do_not_count():

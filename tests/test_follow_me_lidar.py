@@ -30,6 +30,11 @@ def test_sectors_in_the_simulators_frame():
     assert s.front_blocked and s.d_front_m == pytest.approx(0.4) and s.front_points == 21
 
 
+def test_near_side_between_the_blocking_and_the_caution_distance():
+    s = LidarSectors(lateral_caution_m=0.45).summarize(scan_with([(40, 80, 0.4)]), -math.pi, STEP)
+    assert s.left_near and not s.left_blocked and not s.right_near
+
+
 def test_ten_points_do_not_block_eleven_do():
     sectors = LidarSectors()
     assert not sectors.summarize(scan_with([(40, 49, 0.2)]), -math.pi, STEP).left_blocked  # 10

@@ -179,17 +179,40 @@ def test_the_gesturing_person_becomes_the_target_not_the_bigger_one():
     assert clip.vision.tracker.tracks[clip.vision.target_id].box.cx_px == 450
 
 
+def test_boxes_cut_by_the_frame_edge_do_not_make_a_gesture():
+    clip = Clip()
+    for boxes in gesture_frames(cx=620):  # the wide boxes reach past x = 640
+        clip.frame(boxes)
+    assert clip.vision.state == WAITING and clip.sent == []
+
+
 def test_target_lost_after_30_missing_frames_sends_stop_and_waits():
     clip = Clip()
     clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
     clip.frame([box_with_bottom(320, 400)])
     assert clip.sent == [(protocol.FORWARD, 0)]
     clip.sent = []
-    for _ in range(30):
+    for _ in range(4):
         clip.frame([])
-    assert clip.sent == [] and clip.vision.state == FOLLOWING  # tolerated, nothing sent
+    assert clip.sent == []  # a few frames missing: nothing sent, the robot holds
+    for _ in range(26):
+        clip.frame([])
+    # 30 frames = 2.5 s at 12 fps tolerated: a "stop" at 0.42 s and every 1 s after, still following
+    assert clip.sent == [(protocol.STOP, None)] * 3 and clip.vision.state == FOLLOWING
+    clip.sent = []
     clip.frame([])
     assert clip.sent == [(protocol.STOP, None)] and clip.vision.state == WAITING
+
+
+def test_target_seen_again_within_the_tolerance_is_followed_again():
+    clip = Clip()
+    clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
+    clip.frame([box_with_bottom(320, 400)])
+    for _ in range(20):
+        clip.frame([])
+    clip.sent = []
+    clip.frame([box_with_bottom(360, 400)])
+    assert clip.sent == [(protocol.RIGHT, 13)] and clip.vision.state == FOLLOWING
 
 
 def test_external_activate_picks_the_largest_person_and_low_scores_are_ignored():
@@ -223,3 +246,42 @@ def test_deactivate_and_emergency_stop_from_outside_return_to_waiting():
     vision.on_external_command(protocol.EMERGENCY_STOP, 1.0)
     assert vision.state == WAITING
     assert vision.process(1.1, [box_with_bottom(320, 400)]).commands == []
+
+
+def test_target_last_seen_on_the_right_is_searched_by_turning_right_for_2_s_then_stop():
+    clip = Clip()
+    clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
+    clip.frame([box_with_bottom(520, 400)])
+    clip.sent = []
+    for _ in range(36):  # 3 s at 12 fps
+        clip.frame([])
+    turning = [c for c in clip.sent if c == (protocol.RIGHT, 20)]
+    # from 0.4 s to 2.4 s unseen: a slow in-place turn right each frame, then "stop"
+    assert 22 <= len(turning) <= 25
+    assert clip.sent[-1] == (protocol.STOP, None) and clip.sent[:len(turning)] == turning
+
+
+def test_the_only_person_reappearing_elsewhere_becomes_the_target_again():
+    clip = Clip()
+    clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
+    clip.frame([box_with_bottom(600, 400)])
+    for _ in range(6):
+        clip.frame([])
+    old_id = clip.vision.target_id
+    clip.sent = []
+    res = clip.frame([box_with_bottom(250, 400)])  # 350 px away: a new track
+    assert res.target_id != old_id and clip.vision.state == FOLLOWING
+    assert clip.sent == [(protocol.LEFT, 21)]
+    assert any("re-acquired" in e for e in res.events)
+
+
+def test_nobody_is_guessed_when_two_people_reappear():
+    clip = Clip()
+    clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
+    clip.frame([box_with_bottom(600, 400)])
+    for _ in range(6):
+        clip.frame([])
+    old_id = clip.vision.target_id
+    res = clip.frame([box_with_bottom(250, 400), box_with_bottom(80, 400)])
+    # still the old target, still searching where it was last seen; neither newcomer followed
+    assert res.target_id == old_id and res.commands == [(protocol.RIGHT, 20)]

@@ -6,6 +6,7 @@ linear_speed_mps: 0.6            # forward speed when the front is clear beyond 
 angular_speed_rad_s: 0.5         # slow in-place rotation, command angle 15..28 deg
 fast_angular_speed_rad_s: 0.8    # faster rotation, command angle > 28 deg
 lateral_speed_mps: 0.4           # sideways translation (angle < 15 deg, obstacle avoidance)
+near_push_mps: 0.15              # sideways drift away from a side obstacle inside lateral_caution_m
 backward_speed_mps: 0.3          # backing up (confirmed backward, obstacle in front)
 small_angle_deg: 15.0            # below: translate sideways while moving forward
 large_angle_deg: 28.0            # above: rotate faster
@@ -13,8 +14,10 @@ large_angle_deg: 28.0            # above: rotate faster
 # --- LiDAR --------------------------------------------------------------------------------
 front_obstacle_m: 0.5            # front sector blocked inside this distance; speed 0 here
 lateral_obstacle_m: 0.3          # side sectors blocked inside this distance
+lateral_caution_m: 0.45          # side obstacles inside this: drift away while moving forward, never towards them
 front_clearance_m: 1.8           # full forward speed beyond this front distance
-backward_confirm_m: 0.7          # "backward" is executed only when the front is closer than this
+backward_confirm_m: 0.7          # "backward" is executed only when the LiDAR sees something closer than this...
+backward_confirm_half_angle_deg: 35.0  # ... within this of straight ahead (the camera's half field of view + margin)
 front_half_angle_deg: 20.0       # front sector = +-20 deg (SPEC: |angle| > 160 with 180 ahead)
 laser_half_angle_deg: 120.0      # sides reach +-120 deg; the 120 deg behind are not used
 blocked_min_points: 10           # a sector is blocked by MORE than this many beams inside its distance

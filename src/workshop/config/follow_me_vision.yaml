@@ -6,13 +6,19 @@ min_score: 0.65                  # detections below this confidence are ignored
 max_disappeared_frames: 30       # ~2 s at 12-14 fps before the target counts as lost
 max_match_distance_px: 120.0     # a box farther than this (or 0.75 x the box width) is a new person
 acquire_timeout_s: 5.0           # after an outside "activate": wait this long for a person
+missing_stop_after_s: 0.4        # target unseen this long -> "stop" (keeps the robot activated, not driving blind)
+missing_stop_period_s: 1.0       # ... repeated this often while it stays unseen
+search_max_s: 2.0                # target last seen off-centre: turn that way this long first (0 = never)
+search_angle_deg: 20             # angle sent while turning (15..28 = the follower's slow in-place rotation)
+reacquire_single_person: true    # the only person in view after the target vanished becomes the target
 
 # activation / deactivation gesture: arms widened and closed three times
 gesture_cycles: 3
-gesture_window_s: 10.0           # the oscillations must fit in this window
+gesture_window_s: 6.0            # the oscillations must fit in this window
 gesture_widen_ratio: 1.25        # box aspect (w/h) this much above the person's usual: arms out
 gesture_narrow_ratio: 1.10       # back below this: arms closed
 gesture_max_wide_s: 3.0          # a longer wide phase is not part of the gesture
+gesture_edge_margin_px: 3.0      # boxes cut by the left/right frame edge are not used for the gesture
 
 # commands from the target's box (SPEC 7.1)
 backward_bottom_px: 465.0        # bottom edge at or below this line -> backward

@@ -33,6 +33,7 @@
 
   <arg name="start_vision" default="true"/>       <!-- false: the vision program runs elsewhere -->
   <arg name="min_score" default="0.65"/>          <!-- vision side confidence threshold -->
+  <arg name="detect_threshold" default="0.5"/>    <!-- detectnet's own threshold (publishes above it) -->
   <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
   <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
   <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
@@ -40,6 +41,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
 
   <group if="$(arg start_broker)">
     <node pkg="workshop" type="follow_me_broker.py" name="follow_me_broker" output="screen">
@@ -71,6 +73,7 @@
       <arg name="robot" value="mecanum"/>
       <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
       <arg name="plot" value="$(arg plot)"/>
+      <arg name="camera_rate" value="$(arg camera_rate)"/>
     </include>
   </group>
 
@@ -82,7 +85,9 @@
   </group>
 
   <group if="$(arg start_vision)">
-    <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen"/>
+    <include file="$(find detectnet)/launch/detectnet.launch">
+      <arg name="threshold" value="$(arg detect_threshold)"/>
+    </include>
     <node pkg="workshop" type="follow_me_vision.py" name="follow_me_vision" output="screen">
       <rosparam file="$(arg vision_config)" command="load"/>
       <param name="min_score" value="$(arg min_score)"/>

@@ -39,12 +39,14 @@ class AutonomousFollowerNode(object):
         self.params = FollowerParams(**{
             name: get_param("~" + name, getattr(defaults, name), float, minimum=0.0)
             for name in _FOLLOWER_PARAMS})
-        self.core = FollowerCore(self.params)
+        front_half_angle_deg = get_param("~front_half_angle_deg", 20.0, float, 1.0, 90.0)
+        self.core = FollowerCore(self.params, front_half_angle_deg)
         self.sectors = LidarSectors(
-            front_half_angle_deg=get_param("~front_half_angle_deg", 20.0, float, 1.0, 90.0),
+            front_half_angle_deg=front_half_angle_deg,
             laser_half_angle_deg=get_param("~laser_half_angle_deg", 120.0, float, 10.0, 180.0),
             front_obstacle_m=self.params.front_obstacle_m,
             lateral_obstacle_m=self.params.lateral_obstacle_m,
+            lateral_caution_m=get_param("~lateral_caution_m", 0.45, float, 0.0),
             blocked_min_points=get_param("~blocked_min_points", 10, int, 0),
             scan_front_deg=get_param("~scan_front_deg", 0.0, float, -360.0, 360.0),
             scan_clockwise=get_param("~scan_clockwise", False, bool))

@@ -10,6 +10,7 @@ State for debugging and tests: ~status (std_msgs/String, JSON) per frame.
 """
 import json
 import os
+import re
 import threading
 import time
 
@@ -33,12 +34,18 @@ class FollowMeVisionNode(object):
             collision_stop_probability=get_param("~collision_stop_probability", 0.8, float, 0.0, 1.01),
             collision_warn_probability=get_param("~collision_warn_probability", 0.5, float, 0.0, 1.01),
             acquire_timeout_s=get_param("~acquire_timeout_s", 5.0, float, 0.0),
+            missing_stop_after_s=get_param("~missing_stop_after_s", 0.4, float, 0.0),
+            missing_stop_period_s=get_param("~missing_stop_period_s", 1.0, float, 0.1),
+            gesture_edge_margin_px=get_param("~gesture_edge_margin_px", 3.0, float, 0.0),
+            search_max_s=get_param("~search_max_s", 2.0, float, 0.0),
+            search_angle_deg=get_param("~search_angle_deg", 20, int, 0, 90),
+            reacquire_single_person=get_param("~reacquire_single_person", True, bool),
             tracker_kw=dict(
                 max_disappeared_frames=get_param("~max_disappeared_frames", 30, int, 0),
                 max_match_distance_px=get_param("~max_match_distance_px", 120.0, float, 1.0)),
             gesture_kw=dict(
                 cycles=get_param("~gesture_cycles", 3, int, 1),
-                window_s=get_param("~gesture_window_s", 10.0, float, 0.5),
+                window_s=get_param("~gesture_window_s", 6.0, float, 0.5),
                 widen_ratio=get_param("~gesture_widen_ratio", 1.25, float, 1.01),
                 narrow_ratio=get_param("~gesture_narrow_ratio", 1.10, float, 1.0),
                 max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1)),
@@ -123,7 +130,7 @@ class FollowMeVisionNode(object):
             res = self.vision.process(now, boxes, self.image_size[0], self.image_size[1])
         for e in res.events:
             level = rospy.logwarn if e.startswith(("warning", "target", "collision")) else rospy.loginfo
-            self._log(level, e.split(":")[0][:30], e)
+            self._log(level, re.sub(r"[0-9.]+", "#", e.split(":")[0]), e)  # one key per kind of event
         for name, angle in res.commands:
             if self.mqtt.publish(protocol.encode(name, angle, source=self.client_id)):
                 self.sent += 1

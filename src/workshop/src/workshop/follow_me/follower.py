@@ -10,6 +10,8 @@ in a sector or the LiDAR is silent) -> "deactivate" / 3 s without a valid comman
 While following, the latest motion command is executed for at most command_hold_s (the vision
 side re-sends it every frame), so a silent vision side stops the robot well before the watchdog.
 """
+import math
+
 from . import protocol
 from .lidar import ScanSummary, forward_speed
 
@@ -31,13 +33,15 @@ class FollowerParams(object):
         self.angular_speed_rad_s = 0.5    # slow in-place rotation (15..28 deg)
         self.fast_angular_speed_rad_s = 0.8  # faster rotation (> 28 deg)
         self.lateral_speed_mps = 0.4      # sideways translation (< 15 deg, avoidance)
+        self.near_push_mps = 0.15         # sideways drift away from a side obstacle inside the caution distance
         self.backward_speed_mps = 0.3     # backing up (backward command, front obstacle)
         self.small_angle_deg = 15.0       # below: translate sideways while moving forward
         self.large_angle_deg = 28.0       # above: rotate faster
         self.front_obstacle_m = 0.5
         self.lateral_obstacle_m = 0.3
         self.front_clearance_m = 1.8
-        self.backward_confirm_m = 0.7     # backward only when the front is closer than this
+        self.backward_confirm_m = 0.7     # backward only when the LiDAR sees something closer than this...
+        self.backward_confirm_half_angle_deg = 35.0  # ...within this of straight ahead (the camera's view)
         self.backward_duration_s = 0.5    # one backward command backs up this long
         self.pause_after_stop_s = 0.5
         self.pause_after_backward_s = 0.5
@@ -76,8 +80,9 @@ class FollowerCore(object):
     """The command state machine. Call on_command() per MQTT command, on_scan() per scan, and
     step(now_s) at 10 Hz (and right after an emergency_stop) for the motion to publish."""
 
-    def __init__(self, params=None):
+    def __init__(self, params=None, front_half_angle_deg=20.0):
         self.p = params or FollowerParams()
+        self.front_half_angle_deg = float(front_half_angle_deg)  # width of the travel-direction sector
         self.state = INACTIVE
         self.scan = None
         self.scan_time_s = None
@@ -121,17 +126,21 @@ class FollowerCore(object):
         if name == protocol.BACKWARD:
             if not self._backward_confirmed(now_s):
                 self._motion = None  # the camera says "too close": hold still rather than go on
-                return False, "backward ignored: the LiDAR sees nothing closer than %.2f m in front" % (
-                    self.p.backward_confirm_m)
+                return False, "backward ignored: the LiDAR sees nothing closer than %.2f m within %.0f deg of ahead" % (
+                    self.p.backward_confirm_m, self.p.backward_confirm_half_angle_deg)
             self._motion = None
             self._backing_until_s = now_s + self.p.backward_duration_s
             self._pause_until_s = self._backing_until_s + self.p.pause_after_backward_s
-            return True, "backward confirmed by the LiDAR (front %.2f m)" % self.scan.d_front_m
+            return True, "backward confirmed by the LiDAR"
         self._motion = (name, cmd.angle_deg, now_s)
         return True, "%s %d deg" % (name, cmd.angle_deg)
 
     def _backward_confirmed(self, now_s):
-        return self.scan_fresh(now_s) and self.scan.d_front_m < self.p.backward_confirm_m
+        """The camera says "too close": is there something close where the camera looks?"""
+        if not self.scan_fresh(now_s):
+            return False
+        d = min(self.scan.d_front_m, self.scan.min_range_towards(0.0, self.p.backward_confirm_half_angle_deg))
+        return d < self.p.backward_confirm_m
 
     def _enter(self, state):
         self.state = state
@@ -179,7 +188,13 @@ class FollowerCore(object):
             return v_fwd, 0.0, 0.0, "forward"
         sign = 1.0 if name == protocol.LEFT else -1.0  # left = +y and counter-clockwise
         if angle_deg < p.small_angle_deg:
-            return v_fwd, sign * p.lateral_speed_mps, 0.0, "%s %d deg: sideways + forward" % (name, angle_deg)
+            # Moving diagonally: the distance that matters is the one along the direction of
+            # travel, not straight ahead (the SPEC's front-distance scaling, turned that way).
+            heading_deg = math.degrees(math.atan2(sign * p.lateral_speed_mps, p.linear_speed_mps))
+            d_travel = self.scan.min_range_towards(heading_deg, self.front_half_angle_deg)
+            scale = forward_speed(min(d_travel, d_front_m), 1.0, p.front_obstacle_m, p.front_clearance_m)
+            return (p.linear_speed_mps * scale, sign * p.lateral_speed_mps * scale, 0.0,
+                    "%s %d deg: sideways + forward (travel distance %.2f m)" % (name, angle_deg, d_travel))
         if angle_deg <= p.large_angle_deg:
             return 0.0, 0.0, sign * p.angular_speed_rad_s, "%s %d deg: rotate slowly" % (name, angle_deg)
         return 0.0, 0.0, sign * p.fast_angular_speed_rad_s, "%s %d deg: rotate fast" % (name, angle_deg)
@@ -203,4 +218,12 @@ class FollowerCore(object):
             return Output(v_fwd, -p.lateral_speed_mps, wz, led, self.state, "obstacle left: translate right + forward")
         if r:
             return Output(v_fwd, p.lateral_speed_mps, wz, led, self.state, "obstacle right: translate left + forward")
+        if scan.left_near and scan.right_near:
+            return Output(vx, 0.0, wz, led, self.state, why + "; obstacles near both sides: no sideways")
+        if scan.left_near and vx > 0:
+            return Output(vx, -p.near_push_mps, wz, led, self.state, why + "; obstacle near left: edging right")
+        if scan.right_near and vx > 0:
+            return Output(vx, p.near_push_mps, wz, led, self.state, why + "; obstacle near right: edging left")
+        if (vy > 0 and scan.left_near) or (vy < 0 and scan.right_near):
+            return Output(vx, 0.0, wz, led, self.state, why + "; obstacle near that side: no sideways")
         return Output(vx, vy, wz, led, self.state, why)

@@ -8,7 +8,7 @@ down most of the time). With hysteresis:
     wide   when aspect >= widen_ratio  * reference
     narrow when aspect <= narrow_ratio * reference
 one oscillation = narrow -> wide -> narrow, the wide phase lasting at most max_wide_s.
-`cycles` oscillations within window_s -> gesture. Times are in seconds (message stamps).
+`cycles` oscillations within window_s (6 s) -> gesture. Times are in seconds (message stamps).
 """
 import collections
 
@@ -16,7 +16,7 @@ import collections
 class GestureDetector(object):
     """Counts width oscillations of one person's box; update() returns True once per gesture."""
 
-    def __init__(self, cycles=3, window_s=10.0, widen_ratio=1.25, narrow_ratio=1.10,
+    def __init__(self, cycles=3, window_s=6.0, widen_ratio=1.25, narrow_ratio=1.10,
                  max_wide_s=3.0, reference_percentile=20.0, min_samples=4):
         if not 1.0 < narrow_ratio < widen_ratio:
             raise ValueError("need 1 < narrow_ratio < widen_ratio")

@@ -12,7 +12,10 @@ positive = to the robot's left, REP 103), so the same sectors read:
 simulator, 180 on the thesis robot) and `scan_clockwise` flips the angle direction.
 
 A sector is blocked when more than `blocked_min_points` (10) valid beams fall inside its distance
-(lateral 0.3 m, front 0.5 m). NaN, inf, zero and out-of-range readings are not obstacles.
+(lateral 0.3 m, front 0.5 m). A side is "near" when as many beams fall inside lateral_caution_m
+(0.45 m): the follower then does not translate towards it (without this margin the robot, pushed
+out of the 0.3 m zone, is pulled straight back in by the next sideways command and oscillates on
+its edge). NaN, inf, zero and out-of-range readings are not obstacles.
 """
 import math
 
@@ -23,10 +26,12 @@ class ScanSummary(object):
     """Sector result of one scan. d_front_m is inf when nothing valid is in front."""
 
     __slots__ = ("d_front_m", "front_blocked", "left_blocked", "right_blocked",
-                 "front_points", "left_points", "right_points", "valid_beams")
+                 "front_points", "left_points", "right_points", "valid_beams", "left_near", "right_near",
+                 "_bearings_deg", "_ranges_m")
 
     def __init__(self, d_front_m=float("inf"), front_blocked=False, left_blocked=False,
-                 right_blocked=False, front_points=0, left_points=0, right_points=0, valid_beams=0):
+                 right_blocked=False, front_points=0, left_points=0, right_points=0, valid_beams=0,
+                 left_near=None, right_near=None):
         self.d_front_m = d_front_m
         self.front_blocked = front_blocked
         self.left_blocked = left_blocked
@@ -35,6 +40,19 @@ class ScanSummary(object):
         self.left_points = left_points
         self.right_points = right_points
         self.valid_beams = valid_beams
+        self.left_near = left_blocked if left_near is None else left_near
+        self.right_near = right_blocked if right_near is None else right_near
+        self._bearings_deg = None  # valid beams only, set by LidarSectors.summarize
+        self._ranges_m = None
+
+    def min_range_towards(self, bearing_deg, half_width_deg):
+        """Closest valid reading (m) within half_width_deg of bearing_deg (0 = ahead, left +);
+        d_front_m when the scan's beams are not kept (hand-made summaries), inf when none."""
+        if self._ranges_m is None:
+            return self.d_front_m
+        diff = np.abs((self._bearings_deg - bearing_deg + 180.0) % 360.0 - 180.0)
+        sel = self._ranges_m[diff < half_width_deg]
+        return float(sel.min()) if sel.size else float("inf")
 
     def __repr__(self):
         return ("ScanSummary(d_front=%.2f m, blocked F/L/R=%d/%d/%d, points %d/%d/%d)" % (
@@ -47,13 +65,14 @@ class LidarSectors(object):
 
     def __init__(self, front_half_angle_deg=20.0, laser_half_angle_deg=120.0,
                  front_obstacle_m=0.5, lateral_obstacle_m=0.3, blocked_min_points=10,
-                 scan_front_deg=0.0, scan_clockwise=False):
+                 scan_front_deg=0.0, scan_clockwise=False, lateral_caution_m=0.45):
         if not 0 < front_half_angle_deg < laser_half_angle_deg <= 180:
             raise ValueError("need 0 < front_half_angle_deg < laser_half_angle_deg <= 180")
         self.front_half_angle_deg = float(front_half_angle_deg)
         self.laser_half_angle_deg = float(laser_half_angle_deg)
         self.front_obstacle_m = float(front_obstacle_m)
         self.lateral_obstacle_m = float(lateral_obstacle_m)
+        self.lateral_caution_m = max(float(lateral_caution_m), self.lateral_obstacle_m)
         self.blocked_min_points = int(blocked_min_points)
         self.scan_front_deg = float(scan_front_deg)
         self.scan_clockwise = bool(scan_clockwise)
@@ -90,14 +109,20 @@ class LidarSectors(object):
         front_points = int(np.count_nonzero(front & (ranges < self.front_obstacle_m)))
         left_points = int(np.count_nonzero(left & (ranges < self.lateral_obstacle_m)))
         right_points = int(np.count_nonzero(right & (ranges < self.lateral_obstacle_m)))
+        n = self.blocked_min_points
+        left_near = int(np.count_nonzero(left & (ranges < self.lateral_caution_m))) > n
+        right_near = int(np.count_nonzero(right & (ranges < self.lateral_caution_m))) > n
         d_front = float(np.min(ranges[front])) if np.any(front) else float("inf")
-        return ScanSummary(
+        summary = ScanSummary(
             d_front_m=d_front,
             front_blocked=front_points > self.blocked_min_points,
             left_blocked=left_points > self.blocked_min_points,
             right_blocked=right_points > self.blocked_min_points,
             front_points=front_points, left_points=left_points, right_points=right_points,
-            valid_beams=int(np.count_nonzero(valid)))
+            valid_beams=int(np.count_nonzero(valid)), left_near=left_near, right_near=right_near)
+        summary._bearings_deg = bearing[valid]
+        summary._ranges_m = ranges[valid]
+        return summary
 
 
 def forward_speed(d_front_m, linear_speed_mps=0.6, front_obstacle_m=0.5, front_clearance_m=1.8):

@@ -60,6 +60,11 @@ class TargetSwitchMonitor(object):
         self._frames_since_encounter = None
         self._last_target_box = None
 
+    @property
+    def in_encounter(self):
+        """True during a close encounter and for encounter_memory_frames after it."""
+        return self._frames_since_encounter is not None
+
     def update(self, target_track, person_tracks):
         """One frame. target_track: the target's Track; person_tracks: all person tracks (id -> Track).
 

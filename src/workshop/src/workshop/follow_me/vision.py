@@ -5,15 +5,24 @@
                 target lost (> 30 frames), actual target switch-->   WAITING (sends stop)
 
 While following, every frame in which the target is seen gives one command from
-VisionCommandRules, unless a safety check overrides it (collision -> stop). Frames in which the
-target is briefly missing send nothing: the robot holds its last command for a moment and then
-stops by itself, and its 3 s watchdog stops it for good if the vision side goes silent.
+VisionCommandRules, unless a safety check overrides it (collision -> stop). When the target is
+missing for a frame or two nothing is sent (the robot holds its last command for a moment);
+missing for missing_stop_after_s or longer, "stop" is sent, and again every missing_stop_period_s:
+the robot does not drive blind, and it stays activated (its 3 s watchdog only fires when the
+vision side itself is gone) so that it follows again as soon as the target is seen again.
+If the target was last seen left or right of centre, the first search_max_s of that are a slow
+in-place rotation towards that side instead ("left"/"right" with search_angle_deg, in the 15-28
+degree band), as a person who walks out of the picture is usually just beyond its edge. When the
+target has been missing and exactly one person is in view, who appeared after the target
+vanished, and no other person was close to the target just before, that person is taken as the
+target again (reacquire_single_person): a rotation moves people in the image farther than the
+tracker's matching distance. With several people in view nobody is guessed.
 """
 from . import protocol
 from .gesture import GestureDetector
 from .safety import TargetSwitchMonitor, collision_probability
 from .tracker import CentroidTracker
-from .vision_rules import VisionCommandRules, scale_box_to_reference
+from .vision_rules import REFERENCE_WIDTH_PX, VisionCommandRules, scale_box_to_reference
 
 WAITING = "waiting"
 FOLLOWING = "following"
@@ -41,17 +50,32 @@ class FollowMeVision(object):
     min_score: detections below this confidence are ignored (0.65 in the thesis).
     collision_stop_probability / collision_warn_probability: collision check levels.
     acquire_timeout_s: after an outside "activate", how long to wait for a person to appear.
+    missing_stop_after_s, missing_stop_period_s: "stop" while the target is missing (see above).
+    search_max_s, search_angle_deg, reacquire_single_person: see above.
+    gesture_edge_margin_px: boxes this close to the left/right frame edge are cut by it, so their
+        width says nothing about the arms: they are not fed to the gesture detector.
     tracker_kw, gesture_kw, rules_kw, switch_kw: keyword arguments of the parts.
     """
 
     def __init__(self, person_class_id=1, min_score=0.65, collision_stop_probability=0.8,
-                 collision_warn_probability=0.5, acquire_timeout_s=5.0, tracker_kw=None,
+                 collision_warn_probability=0.5, acquire_timeout_s=5.0, missing_stop_after_s=0.4,
+                 missing_stop_period_s=1.0, gesture_edge_margin_px=3.0, search_max_s=2.0,
+                 search_angle_deg=20, reacquire_single_person=True, tracker_kw=None,
                  gesture_kw=None, rules_kw=None, switch_kw=None):
         self.person_class_id = int(person_class_id)
         self.min_score = float(min_score)
         self.collision_stop_probability = float(collision_stop_probability)
         self.collision_warn_probability = float(collision_warn_probability)
         self.acquire_timeout_s = float(acquire_timeout_s)
+        self.missing_stop_after_s = float(missing_stop_after_s)
+        self.missing_stop_period_s = float(missing_stop_period_s)
+        self.gesture_edge_margin_px = float(gesture_edge_margin_px)
+        self.search_max_s = float(search_max_s)
+        self.search_angle_deg = int(search_angle_deg)
+        self.reacquire_single_person = bool(reacquire_single_person)
+        self._last_seen_box = None
+        self._missing_since_s = None
+        self._missing_stop_sent_s = None
         self._gesture_kw = dict(gesture_kw or {})
         self.tracker = CentroidTracker(**(tracker_kw or {}))
         self.rules = VisionCommandRules(**(rules_kw or {}))
@@ -76,6 +100,9 @@ class FollowMeVision(object):
         self.state = FOLLOWING
         self.target_id = track_id
         self._acquire_since_s = now_s if track_id is None else None
+        self._missing_since_s = None
+        self._missing_stop_sent_s = None
+        self._last_seen_box = None
         self.rules.reset()
         self.switch_monitor.reset()
 
@@ -99,6 +126,9 @@ class FollowMeVision(object):
         gesture_ids = []
         for tid, track in tracks.items():
             if not track.matched:
+                continue
+            if (track.box.left_px <= self.gesture_edge_margin_px
+                    or track.box.right_px >= REFERENCE_WIDTH_PX - self.gesture_edge_margin_px):
                 continue
             detector = self.gestures.get(tid)
             if detector is None:
@@ -136,6 +166,8 @@ class FollowMeVision(object):
             res.events.append("target lost: stop, back to waiting")
             return
         target = tracks[self.target_id]
+        if not target.matched:
+            target = self._maybe_reacquire(now_s, target, tracks, res)
         if self.target_id in gesture_ids:
             self._stop_following()
             res.commands.append((protocol.STOP, None))
@@ -152,7 +184,26 @@ class FollowMeVision(object):
         if warn:
             res.events.append("warning: another person close to the target (switch p=%.2f)" % switch_p)
         if not target.matched:
-            return  # briefly missing: send nothing, the robot holds then stops by itself
+            if self._missing_since_s is None:
+                self._missing_since_s = now_s
+            missing_s = now_s - self._missing_since_s
+            if missing_s < self.missing_stop_after_s:
+                return
+            side = self._search_side()
+            if side is not None and missing_s < self.missing_stop_after_s + self.search_max_s:
+                res.commands.append((side, self.search_angle_deg))
+                res.events.append("target not seen for %.1f s: turning %s, where it was last seen" % (
+                    missing_s, side))
+                return
+            last = self._missing_stop_sent_s
+            if last is None or now_s - last >= self.missing_stop_period_s - 1e-6:
+                self._missing_stop_sent_s = now_s
+                res.commands.append((protocol.STOP, None))
+                res.events.append("target not seen for %.1f s: stop until it is seen again" % missing_s)
+            return
+        self._missing_since_s = None
+        self._missing_stop_sent_s = None
+        self._last_seen_box = target.box
         res.target_box = target.box
         obstacles = others + [t.box for tid, t in tracks.items()
                               if tid != self.target_id and t.matched]
@@ -167,3 +218,31 @@ class FollowMeVision(object):
         cmd = self.rules.command_for(target.box, now_s)
         if cmd is not None:
             res.commands.append(cmd)
+
+    def _search_side(self):
+        box = self._last_seen_box
+        if box is None:
+            return None
+        if box.cx_px < self.rules.left_of_px:
+            return protocol.LEFT
+        if box.cx_px > self.rules.right_of_px:
+            return protocol.RIGHT
+        return None
+
+    def _maybe_reacquire(self, now_s, target, tracks, res):
+        """The missing target's replacement (see the module doc), or the target itself."""
+        if not self.reacquire_single_person or self.switch_monitor.in_encounter:
+            return target
+        if self._missing_since_s is None or now_s - self._missing_since_s < self.missing_stop_after_s:
+            return target
+        seen = [t for tid, t in tracks.items() if t.matched and tid != self.target_id]
+        if len(seen) != 1 or seen[0].age_frames > target.disappeared_frames:
+            return target
+        new = seen[0]
+        res.events.append("target re-acquired: person %d, the only one in view, after %.1f s unseen" % (
+            new.track_id, now_s - self._missing_since_s))
+        del self.tracker.tracks[self.target_id]
+        self.gestures.pop(self.target_id, None)
+        self.target_id = new.track_id
+        self.switch_monitor.reset()
+        return new
