@@ -19,6 +19,7 @@
   <exec_depend>mosquitto</exec_depend>
   <exec_depend>detectnet</exec_depend>
   <exec_depend>sim_bot</exec_depend>
+  <exec_depend>segnet</exec_depend>
   <exec_depend>jetbot_control_node</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>

@@ -1,0 +1,56 @@
+"""The Floor Is NOT Lava's control law (workshop.seg_drive_law), SPEC 5.3, with numbers."""
+import math
+
+import pytest
+
+from workshop.seg_drive_law import FloorDriveLaw
+
+W, H = 640, 480
+
+
+def test_floor_straight_ahead_drives_straight_at_0_002_per_px():
+    law = FloorDriveLaw()
+    linear, angular, reason = law.compute((320.0, 280.0), W, H)
+    assert reason == ""
+    assert linear == pytest.approx(0.002 * 200.0)      # distance 200 px -> 0.4
+    assert angular == pytest.approx(0.0)
+
+
+def test_floor_to_the_left_turns_left_with_0_9_times_the_offset():
+    law = FloorDriveLaw()
+    linear, angular, _ = law.compute((160.0, 300.0), W, H)
+    assert angular == pytest.approx(0.9 * (320.0 - 160.0) / 640.0)   # +0.225: counter-clockwise
+    assert linear == pytest.approx(0.002 * math.hypot(160.0, 180.0))
+    _, angular_right, _ = law.compute((480.0, 300.0), W, H)
+    assert angular_right == pytest.approx(-0.225)
+
+
+def test_linear_speed_is_clamped_to_one():
+    linear, _, _ = FloorDriveLaw().compute((0.0, 0.0), W, H)   # 800 px away -> 1.6 -> 1.0
+    assert linear == 1.0
+
+
+def test_a_centroid_within_80_px_of_the_bottom_centre_stops():
+    law = FloorDriveLaw()
+    assert law.compute((320.0, 401.0), W, H)[:2] == (0.0, 0.0)      # 79 px
+    assert law.compute((370.0, 430.0), W, H)[:2] == (0.0, 0.0)      # hypot(50, 50) = 70.7 px
+    linear, _, _ = law.compute((320.0, 399.0), W, H)                # 81 px: drives
+    assert linear == pytest.approx(0.162)
+
+
+def test_no_floor_no_image_size_or_nan_stop():
+    law = FloorDriveLaw()
+    assert law.compute(None, W, H)[:2] == (0.0, 0.0)
+    assert law.compute((320.0, 200.0), 0, 0)[:2] == (0.0, 0.0)
+    assert "image size" in law.compute((320.0, 200.0), 0, 0)[2]
+    assert law.compute((float("nan"), 200.0), W, H)[:2] == (0.0, 0.0)
+    assert law.compute((320.0, float("inf")), W, H)[:2] == (0.0, 0.0)
+
+
+def test_constants_are_parameters():
+    law = FloorDriveLaw(safety_distance_px=50, linear_gain=0.001, max_linear=0.3,
+                        angular_gain=0.5, max_angular=0.1)
+    linear, angular, _ = law.compute((320.0, 420.0), W, H)         # 60 px: beyond 50 -> drives
+    assert linear == pytest.approx(0.06)
+    linear, angular, _ = law.compute((0.0, 100.0), W, H)
+    assert linear == 0.3 and angular == pytest.approx(0.1)         # 0.5 * 0.5 = 0.25 -> 0.1
