@@ -8,9 +8,10 @@
    Bare and pipeline runs are interleaved so both see the same machine load; figures: medians,
    pipeline throughput (goal >= 25 fps) and overhead = pipeline median / bare median
    (goal <= 1.15). The overlay drawing is timed separately (only done for a subscriber).
-2. Through a real roscore and the real node: frames published at 30 Hz for --seconds; output
-   rate of /pose_estimations/info, frames dropped (newest-only), and camera stamp -> info
-   receive latency p50 / p95.
+2. Through a real roscore and the real node: a) isolated frames at 2 Hz: camera stamp -> info
+   receive time (the per-frame time including ROS transport); b) frames published at 30 Hz for
+   --seconds: output rate of /pose_estimations/info, frames dropped (newest-only), and camera
+   stamp -> info receive latency p50 / p95.
 
 Run: source tools/env.sh && python3 benchmarks/bench_posenet.py [--frames 100] [--seconds 10]
 """
@@ -159,6 +160,24 @@ def bench_node(seconds):
             pub.publish(m)
             time.sleep(0.1)
         time.sleep(0.5)
+        # a) isolated frames at 2 Hz: the node's per-frame time including ROS transport.
+        isolated = []
+        for i in range(10):
+            del latencies[:]
+            m = frames[i % len(frames)]
+            m.header.stamp = rospy.get_rostime()
+            pub.publish(m)
+            deadline = time.time() + 2.0
+            while not latencies and time.time() < deadline:
+                time.sleep(0.002)
+            if latencies:
+                isolated.append(latencies[0])
+            time.sleep(max(0.0, 0.5 - (time.time() - (deadline - 2.0))))
+        if isolated:
+            print("isolated frames (2 Hz): camera stamp -> /pose_estimations/info median %.1f ms, "
+                  "max %.1f ms (%d of 10 answered)" % (1e3 * percentile(isolated, 50),
+                                                      1e3 * max(isolated), len(isolated)))
+        # b) a 30 Hz camera.
         del latencies[:]
         with_face[0] = 0
         sent = 0
