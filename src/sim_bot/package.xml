@@ -15,5 +15,13 @@
   <depend>nav_msgs</depend>
   <depend>tf2_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>jetbot_control_node</exec_depend>  <!-- the JetBot Twist mixing (jetbot_control_node.mixing) -->
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-skimage</exec_depend>      <!-- photos and textures (skimage.data) -->
+  <exec_depend>python3-matplotlib</exec_depend>   <!-- Grace Hopper photo, trajectory plot -->
+  <exec_depend>python3-psutil</exec_depend>       <!-- benchmark only -->
   <test_depend>rostest</test_depend>
 </package>
