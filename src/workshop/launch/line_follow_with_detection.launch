@@ -38,7 +38,9 @@
     </node>
   </group>
 
-  <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen"/>
+  <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen">
+    <rosparam command="load" file="$(find detectnet)/config/detectnet.yaml"/>
+  </node>
 
   <node pkg="workshop" type="line_follow_with_detection.py" name="line_follow_with_detection" output="screen">
     <rosparam file="$(arg config)" command="load"/>

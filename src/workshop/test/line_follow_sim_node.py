@@ -54,7 +54,7 @@ class LineFollowSim(unittest.TestCase):
         title = "%s (%s): " % (self.label, self.world.name) + ", ".join(
             "%s %s" % (k, ("%.3g" % v) if isinstance(v, float) else v) for k, v in sorted(summary.items())
             if k in ("max_distance_mm", "rms_distance_mm", "lap_time_s", "stop_delay_s"))
-        save_plot(self.world, states, base + ".png", title, marks)
+        save_plot(self.world, states, base + ".png", title, marks, limit_mm=1e3 * self.max_distance_m)
         rospy.loginfo("line_follow %s: %s (artefacts %s.*)", self.label, summary, base)
         print("line_follow %s: %s" % (self.label, json.dumps(summary, sort_keys=True)))
 
