@@ -113,3 +113,19 @@ def test_min_score_filters_weak_detections():
     law = original_law(min_score=0.6)
     assert law.update([person(cx=500, size_x=100, score=0.55)], 1.0).target is None
     assert law.update([person(cx=500, size_x=100, score=0.65)], 1.1).target is not None
+
+
+def test_messages_with_empty_results_are_skipped_not_a_crash():
+    from vision_msgs.msg import Detection2D, Detection2DArray, ObjectHypothesisWithPose
+    from workshop.ai_driver_law import candidates_from_msg
+    msg = Detection2DArray()
+    msg.detections.append(Detection2D())          # results == []: the original crashed here
+    good = Detection2D()
+    good.results.append(ObjectHypothesisWithPose(id=1, score=0.7))
+    good.bbox.center.x, good.bbox.center.y, good.bbox.size_x, good.bbox.size_y = 400.0, 200.0, 80.0, 160.0
+    msg.detections.append(good)
+    cands = candidates_from_msg(msg)
+    assert cands == [Candidate(1, 0.7, 400.0, 200.0, 80.0, 160.0)]
+    law = original_law()
+    assert law.update(cands, 1.0).angular_z == pytest.approx(-0.04)
+    assert candidates_from_msg(Detection2DArray()) == []

@@ -17,22 +17,9 @@ from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
 from workshop.ai_driver_law import (ORIGINAL_ANGULAR_GAIN, ORIGINAL_DESIRED_SIZE_FRACTION,
-                                    ORIGINAL_LINEAR_GAIN, Candidate, FollowLeaderLaw)
+                                    ORIGINAL_LINEAR_GAIN, FollowLeaderLaw, candidates_from_msg)
 
 LOG_PERIOD_S = 5.0
-
-
-def candidates_from_msg(msg):
-    """Candidates of a Detection2DArray; detections with an empty results list are skipped
-    (the original script crashed on them)."""
-    out = []
-    for det in msg.detections:
-        if not det.results:
-            continue
-        best = det.results[0]
-        out.append(Candidate(int(best.id), float(best.score), float(det.bbox.center.x),
-                             float(det.bbox.center.y), float(det.bbox.size_x), float(det.bbox.size_y)))
-    return out
 
 
 class AIDriverNode:

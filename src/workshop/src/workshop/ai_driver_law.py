@@ -40,6 +40,19 @@ ORIGINAL_LINEAR_GAIN = 0.0009    # per px of box-size error
 ORIGINAL_DESIRED_SIZE_FRACTION = 0.4
 
 
+def candidates_from_msg(msg):
+    """Candidates of a vision_msgs/Detection2DArray (read by attribute, so no ROS import here).
+    Detections with an empty results list are skipped (the original script crashed on them)."""
+    out = []
+    for det in msg.detections:
+        if not det.results:
+            continue
+        best = det.results[0]
+        out.append(Candidate(int(best.id), float(best.score), float(det.bbox.center.x),
+                             float(det.bbox.center.y), float(det.bbox.size_x), float(det.bbox.size_y)))
+    return out
+
+
 def _clamp(value, limit):
     return max(-limit, min(limit, value))
 

@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""Benchmark of the Follow the Leader chain: camera stamp -> /cmd_vel latency.
+
+A real roscore, the real detectnet node (NanoDet-g, onnxruntime) and the real AI_driver node
+(config/ai_driver.yaml). This script is the camera: it publishes /image_size and 640x480 frames
+at 30 Hz (Grace Hopper's portrait at a position that changes every frame, 30 positions), and
+listens to /detections/info and /cmd_vel.
+
+Twist has no header, so each /cmd_vel is matched to the detection it came from: AI_driver sends
+one command per detection message, and the command is a known function of the box (the law in
+workshop.ai_driver_law with the YAML's parameters); the latest detection whose predicted command
+equals the received one is its source. Latency = /cmd_vel receive time - that frame's camera
+stamp. The bare model latency (model.run on a ready blob, in this process) is measured before
+and after the ROS phase, in the same run; goal: latency p95 <= 1.5x the bare model median.
+
+Run: source tools/env.sh && python3 benchmarks/bench_ftl_latency.py [--seconds 15]
+"""
+import argparse
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import cv2
+import numpy as np
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIG = os.path.join(ROOT, "src", "workshop", "config", "ai_driver.yaml")
+W, H = 640, 480
+GOAL_RATIO = 1.5
+POSITIONS = 30
+
+
+def frames():
+    import matplotlib
+    photo = cv2.imread(os.path.join(matplotlib.get_data_path(), "sample_data", "grace_hopper.jpg"))
+    photo = cv2.resize(photo, (300, 352))
+    out = []
+    for i in range(POSITIONS):  # 0..330 px in 30 steps: a distinct box (and command) per frame
+        left = int(round(i * 330.0 / (POSITIONS - 1)))
+        f = np.full((H, W, 3), 128, np.uint8)
+        f[64:416, left:left + 300] = photo
+        out.append(f)
+    return out
+
+
+def bare_model_ms(n=30):
+    from detectnet import nanodet
+    from detectnet.detector import Detector
+    det = Detector.create("nanodet", threads=2)
+    blob, _ = nanodet.preprocess(frames()[10], det.input_size_px)
+    for _ in range(5):
+        det.model.run(blob)
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        det.model.run(blob)
+        times.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(times))
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def kill_group(proc):
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=3)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def run_chain(seconds):
+    with open(CONFIG) as f:
+        params = yaml.safe_load(f)
+    port = free_port()
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
+    env["ROS_IP"] = "127.0.0.1"
+    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_ftl_ros_home_")
+    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    procs = []
+    try:
+        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        import rosgraph
+        deadline = time.time() + 20
+        while not rosgraph.is_master_online() and time.time() < deadline:
+            time.sleep(0.2)
+        if not rosgraph.is_master_online():
+            print("roscore did not come up; skipped")
+            return None
+        subprocess.run(["rosparam", "load", CONFIG, "/AI_driver"], env=env, check=True)
+        for cmd in (["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"],
+                    ["rosrun", "workshop", "ai_driver.py", "__name:=AI_driver"]):
+            procs.append(subprocess.Popen(cmd, env=env, start_new_session=True,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        import rospy
+        from geometry_msgs.msg import Twist
+        from sensor_msgs.msg import Image
+        from std_msgs.msg import Int32MultiArray
+        from vision_msgs.msg import Detection2DArray
+
+        from morbot_common.image_codec import array_to_image
+        from workshop.ai_driver_law import FollowLeaderLaw, candidates_from_msg
+
+        law_keys = ("target_id", "angular_gain", "linear_gain", "desired_size_fraction", "max_linear",
+                    "max_angular", "max_reverse", "min_score", "stale_timeout_s", "reacquire_radius_px",
+                    "memory_s")
+        law = FollowLeaderLaw(**{k: params[k] for k in law_keys if k in params})
+        law.set_image_size(W, H)
+        lock = threading.Lock()
+        dets, cmds = [], []   # (receive t, stamp, predicted (lin, ang)) / (receive t, lin, ang)
+
+        def on_dets(msg):
+            now = rospy.get_rostime().to_sec()
+            with lock:
+                cmd = law.update(candidates_from_msg(msg), now)  # same law, same inputs as AI_driver
+                dets.append((now, msg.header.stamp.to_sec(), (cmd.linear_x, cmd.angular_z)))
+
+        def on_cmd(msg):
+            with lock:
+                cmds.append((rospy.get_rostime().to_sec(), msg.linear.x, msg.angular.z))
+
+        rospy.init_node("bench_ftl_latency", anonymous=True, disable_signals=True)
+        rospy.Subscriber("/detections/info", Detection2DArray, on_dets, queue_size=100)
+        rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100)
+        img_pub = rospy.Publisher("/camera/image_raw", Image, queue_size=1)
+        size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)
+        size_pub.publish(Int32MultiArray(data=[W, H]))
+        msgs = [array_to_image(f, frame_id="camera") for f in frames()]
+        deadline = time.time() + 60
+        while not cmds and time.time() < deadline:  # until the model is loaded and the chain answers
+            msgs[0].header.stamp = rospy.get_rostime()
+            img_pub.publish(msgs[0])
+            time.sleep(0.2)
+        time.sleep(0.5)
+        with lock:
+            del dets[:], cmds[:]
+        sent = 0
+        t_start = time.time()
+        next_t = t_start
+        while time.time() - t_start < seconds:
+            m = msgs[sent % len(msgs)]
+            m.header.stamp = rospy.get_rostime()
+            img_pub.publish(m)
+            sent += 1
+            next_t += 1.0 / 30.0
+            time.sleep(max(0.0, next_t - time.time()))
+        elapsed = time.time() - t_start
+        time.sleep(1.0)
+        with lock:
+            d_list, c_list = list(dets), list(cmds)
+        latencies, unmatched = [], 0
+        for tc, lin, ang in c_list:
+            match = [s for td, s, (plin, pang) in d_list
+                     if abs(plin - lin) < 1e-9 and abs(pang - ang) < 1e-9 and tc - 1.0 <= td <= tc + 0.2]
+            if match:
+                latencies.append(tc - max(match))
+            else:
+                unmatched += 1
+        moving = sum(1 for _, lin, ang in c_list if lin or ang)
+        print("chain: %d frames at 30 Hz in %.1f s -> %d Detection2DArray (%.1f/s) -> %d /cmd_vel "
+              "(%d steering, %d unmatched)" % (sent, elapsed, len(d_list), len(d_list) / elapsed,
+                                               len(c_list), moving, unmatched))
+        return latencies
+    finally:
+        for p in reversed(procs):
+            kill_group(p)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seconds", type=float, default=15.0)
+    args = ap.parse_args()
+    cv2.setNumThreads(1)
+    print("machine: %d CPU cores, load average %.1f" % (os.cpu_count() or 0, os.getloadavg()[0]))
+    before = bare_model_ms()
+    latencies = run_chain(args.seconds)
+    after = bare_model_ms()
+    bare = float(np.median([before, after]))
+    print("bare model (NanoDet-g, onnxruntime, 2 threads): median %.1f ms before, %.1f ms after the run"
+          % (before, after))
+    if not latencies:
+        print("no /cmd_vel matched to a frame")
+        return 1
+    p50, p95 = (1e3 * float(np.percentile(latencies, q)) for q in (50, 95))
+    print("camera stamp -> /cmd_vel latency (%d commands): p50 %.1f ms, p95 %.1f ms = %.2fx the bare "
+          "model (goal <= %.1f: %s)" % (len(latencies), p50, p95, p95 / bare, GOAL_RATIO,
+                                        "ok" if p95 / bare <= GOAL_RATIO else "MISSED"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
