@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest node for tfinl_sim.test: the robot drives on the floor strip for duration_s, never
+"""rostest node for tfinl_sim.test (and tfinl_sim_no_controller.test, ~mode still): the robot drives on the floor strip for duration_s, never
 leaves the floor (ground truth, every /sim_bot/state message), covers >= min_distance_m and ends
 stopped at the dead end. Writes tfinl/summary.json and tfinl/trajectory.csv as artefacts."""
 import csv
@@ -71,6 +71,8 @@ class TfinlSimTest(unittest.TestCase):
             self.cmds.append((rospy.get_time(), msg.linear.x, msg.angular.z))
 
     def test_drives_on_the_floor_and_stops_at_the_dead_end(self):
+        if rospy.get_param("~mode", "drive") == "still":
+            return self.check_still()
         duration_s = rospy.get_param("~duration_s", 60.0)
         deadline = time.monotonic() + 60
         while not rospy.is_shutdown():   # the clock starts with the first command that moves
@@ -155,6 +157,21 @@ class TfinlSimTest(unittest.TestCase):
         self.assertLess(to_dead_end, rospy.get_param("~dead_end_radius_m", 0.6),
                         "stopped %.2f m from the dead end" % to_dead_end)
         self.assertGreater(rows[-1][-1], 0.0, "stopped on the floor, before the lava")
+
+    def check_still(self):
+        """with_controller:=false: seg_drive commands a move, the sim robot does not move."""
+        time.sleep(rospy.get_param("~duration_s", 8.0))
+        with self.lock:
+            states = list(self.states)
+            cmds = list(self.cmds)
+        self.assertGreater(len(states), 20)
+        moving = [c for c in cmds if c[1] > 0.1]
+        self.assertGreater(len(moving), 10, "seg_drive should command a move on the strip")
+        r0, r1 = states[0]["robot"], states[-1]["robot"]
+        moved_m = math.hypot(r1["x"] - r0["x"], r1["y"] - r0["y"])
+        print("TFINL without controller: %d move commands, robot moved %.4f m" % (len(moving), moved_m))
+        self.assertLess(moved_m, 0.005)
+        self.assertLess(abs(r1["yaw"] - r0["yaw"]), 0.01)
 
 
 if __name__ == "__main__":
