@@ -229,3 +229,18 @@ def test_a_missing_or_broken_model_file_is_a_clear_error_naming_it(tmp_path):
     broken.write_bytes(b"not a model")
     with pytest.raises(ModelLoadError, match="broken.onnx"):
         PoseEstimator.from_params(model_path=str(broken))
+
+
+def test_a_fixed_input_size_is_used_for_models_that_do_not_declare_one(tmp_path):
+    path = tmp_path / "spot_pose.pt"
+    _brightest_spot_model(path)
+    est = PoseEstimator.from_params(model_path=str(path), threshold=0.3, threads=1,
+                                    fixed_size="256x256")
+    frame = np.zeros((480, 640, 3), np.uint8)
+    frame[298:303, 98:103] = 255                                 # a spot around (100, 300)
+    people = est.estimate(frame)
+    assert est.last_net_size_wh == (256, 256)                    # 640x480 letterboxed, padded
+    x, y = people[0].keypoint("nose", 0.3)
+    assert math.hypot(x - 100.0, y - 300.0) <= 3.0
+    with pytest.raises(ValueError, match="256x192"):
+        PoseEstimator.from_params(model_path=str(path), fixed_size="big")

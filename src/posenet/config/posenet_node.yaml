@@ -5,6 +5,7 @@ threshold: 0.3                  # keypoint score 0..1 needed for a keypoint to b
 person_threshold: 0.2           # person score 0..1 below which a MoveNet candidate is dropped
 overlay_flags: "links,keypoints"  # tokens: links, keypoints, boxes, none
 input_size: 256                 # px, long side of the network input for models with a dynamic size (multiple of 32)
+fixed_input_size: ""            # "WxH" (e.g. "256x256") for a model that needs exactly that input; "" = what the model declares / dynamic
 input_layout: nhwc              # nhwc (MoveNet, TF-style) or nchw (typical PyTorch export)
 input_dtype: auto               # auto (what the model declares; int32 for TorchScript), int32, uint8, float32
 threads: 2                      # CPU threads of the inference backend

@@ -55,7 +55,8 @@ class PoseNetNode:
                 threshold=self.threshold, person_threshold=person_threshold,
                 input_size_px=get_param("~input_size", 256, int, 32, 2048),
                 input_layout=get_param("~input_layout", "nhwc", str),
-                input_dtype=get_param("~input_dtype", "auto", str))
+                input_dtype=get_param("~input_dtype", "auto", str),
+                fixed_size=get_param("~fixed_input_size", "", str))
         except (ModelLoadError, ValueError) as exc:
             rospy.logfatal("posenet: cannot load the pose model: %s", exc)
             raise SystemExit(1)

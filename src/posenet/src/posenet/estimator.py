@@ -65,14 +65,30 @@ def network_size(image_w_px, image_h_px, fixed_wh=None, long_side_px=256, multip
     return max(multiple, short), long_side
 
 
+def parse_size(text):
+    """"256x192" -> (256, 192); "" or None -> None. Raises ValueError for anything else."""
+    text = str(text or "").strip().lower()
+    if not text:
+        return None
+    try:
+        w, h = (int(v) for v in text.split("x"))
+    except ValueError:
+        raise ValueError("a size must look like 256x192 (width x height in px), got %r" % text)
+    if w <= 0 or h <= 0:
+        raise ValueError("a size must be positive, got %r" % text)
+    return w, h
+
+
 class PoseEstimator:
     """Runs a MoveNet-style pose network on BGR frames; see the module docstring."""
 
     def __init__(self, model, threshold=0.3, person_threshold=0.2, input_size_px=256,
-                 input_layout="nhwc", input_dtype="auto"):
+                 input_layout="nhwc", input_dtype="auto", fixed_size=""):
         """model: a morbot_common.inference model. threshold: keypoint score (0..1) for a
         keypoint to count as present. person_threshold: person score (0..1) below which a
-        candidate is dropped. input_size_px: long side for models with a dynamic input size."""
+        candidate is dropped. input_size_px: long side for models with a dynamic input size.
+        fixed_size: "WxH" (e.g. "256x256") for a model that needs exactly that input but does
+        not declare it (TorchScript files keep no shapes); "" = what the model declares."""
         self.model = model
         self.threshold = float(threshold)
         self.person_threshold = float(person_threshold)
@@ -88,7 +104,7 @@ class PoseEstimator:
             self.input_dtype = _DTYPES[input_dtype]
         else:
             raise ValueError("input_dtype must be auto, %s; got %r" % (", ".join(_DTYPES), input_dtype))
-        self.fixed_wh = self._fixed_size(model)
+        self.fixed_wh = parse_size(fixed_size) or self._fixed_size(model)
         self.last_net_size_wh = None
 
     @classmethod
