@@ -2,8 +2,9 @@
 """Follow the Leader cases where the robot must not move (rostest node; ~mode picks the case).
 
 - absent_class: target_id is a class that is not in the world (18, dog) with the controller on.
-  Every /cmd_vel is zero and the sim robot does not move, while a probe AI_driver following
-  class 1 (output /probe/cmd_vel) gets non-zero commands: the person is detected all along.
+  Every /cmd_vel is zero and the sim robot does not move, while a probe AI_driver started
+  without a target_id param (so it warns and follows class 1; output /probe/cmd_vel) gets
+  non-zero commands: the person is detected all along.
 - no_controller: with_controller:=false, a person in view. /cmd_vel carries non-zero commands,
   but no jetbot_controller runs, nothing is published on /sim_bot/cmd_vel and the robot stays.
   Then detectnet is killed: AI_driver's watchdog publishes zero Twists after ~stale_timeout_s.
@@ -11,13 +12,16 @@
   /cmd_vel is zero and the robot stays.
 Each case observes OBSERVE_S seconds after the first detection message.
 """
+import glob
 import math
+import os
 import sys
 import threading
 import time
 import unittest
 
 import rosnode
+import rospkg
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -77,6 +81,12 @@ class FtlStillTest(unittest.TestCase):
             self.assertTrue(all(any(b[0] == 1 for b in d[2]) for d in dets), "the person was not seen")
             self.assertGreaterEqual(sum(1 for c in self.probe.msgs if c[1] != 0.0), 4,
                                     "the probe following class 1 did not steer")
+            self.assertFalse(rospy.has_param("/AI_driver_probe/target_id"))
+            # the probe logged its warning at start-up (before this node listened): read its log
+            logs = glob.glob(os.path.join(rospkg.get_log_dir(), rospy.get_param("/run_id"),
+                                          "AI_driver_probe*.log"))
+            text = "".join(open(p, errors="replace").read() for p in logs)
+            self.assertIn("~target_id is not set; following class 1", text, logs)
         elif self.mode == "no_person":
             self.assertEqual(nonzero, [])
             self.assertTrue(all(len(d[2]) == 0 for d in dets), [d[2] for d in dets if d[2]])
