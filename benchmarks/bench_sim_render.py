@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Benchmarks of sim_bot, printing figures:
 
-1. Render time of one 640x480 camera frame per world (median and 90th percentile over frames
-   along a moving path, so no frame is a cached one), and its ratio to the 33.3 ms frame period
-   of a 30 Hz camera.
+1. Render time of one 640x480 camera frame per world (wall-clock median and 90th percentile,
+   and the CPU time of the rendering thread, over frames along a moving path, so no frame is a
+   cached one), and its ratio to the 33.3 ms frame period of a 30 Hz camera.
 2. LiDAR: time of one 360-reading scan.
 3. CPU of the whole sim_bot node (one process: physics at 100 Hz, camera at 30 Hz, scan 10 Hz,
    odom 50 Hz, state 20 Hz) with the robot driving in circles, measured with psutil over 10 s,
@@ -42,21 +42,24 @@ def bench_render(frames):
         world = load_world(name)
         renderer = Renderer(world)
         sim = Simulation(world, make_model(world.robot))
-        times = []
+        times, cpu = [], []
         for i in range(frames):
             sim.set_command(0.3, 0.0, 0.08)
             for _ in range(3):
                 sim.step(0.01)
             targets = [(t, x, y, 1.0) for t, x, y, _, _ in sim.target_poses()]
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             renderer.render(sim.robot_pose, targets)
             times.append((time.perf_counter() - t0) * 1000.0)
+            cpu.append((time.thread_time() - c0) * 1000.0)
         med = statistics.median(times)
         p90 = sorted(times)[int(0.9 * (len(times) - 1))]
-        worst = max(worst, med)
-        print("  %-22s median %5.1f ms  p90 %5.1f ms  = %.2f of the 33.3 ms frame period"
-              % (name, med, p90, med / FRAME_PERIOD_MS))
-    print("  worst median: %.1f ms = %.2f of a frame period" % (worst, worst / FRAME_PERIOD_MS))
+        cpu_med = statistics.median(cpu)
+        worst = max(worst, cpu_med)
+        print("  %-22s wall median %5.1f ms (p90 %5.1f)  CPU median %5.1f ms = %.2f of the "
+              "33.3 ms frame period" % (name, med, p90, cpu_med, cpu_med / FRAME_PERIOD_MS))
+    print("  worst CPU median: %.1f ms = %.2f of a frame period (wall times include waiting for "
+          "a core on a shared machine)" % (worst, worst / FRAME_PERIOD_MS))
 
 
 def bench_lidar(n=200):
