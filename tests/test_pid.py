@@ -102,3 +102,10 @@ def test_asymmetric_clamp():
     pid = PID(kp=1.0, output_min=0.0, output_max=2.0)
     assert pid.update(-3.0) == 0.0
     assert pid.update(5.0) == 2.0
+
+
+def test_output_limits_pair_like_simple_pid():
+    pid = PID(kp=1.0, output_limits=(-0.5, 0.25))
+    assert pid.update(1.0) == 0.25
+    assert pid.update(-1.0) == -0.5
+    assert PID(kp=1.0, output_limits=(None, 1.0)).update(-7.0) == -7.0

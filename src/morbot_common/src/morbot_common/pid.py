@@ -22,10 +22,13 @@ class PID:
     """Discrete PID controller; see the module docstring for the conventions."""
 
     def __init__(self, kp, ki=0.0, kd=0.0, output_limit=None, output_min=None, output_max=None,
-                 integral_limit=None, max_dt_s=1.0):
+                 integral_limit=None, max_dt_s=1.0, output_limits=None):
         """kp, ki, kd: gains. output_limit: symmetric clamp |u| <= output_limit (None = none);
-        output_min/output_max override either side. integral_limit: |integral| bound (None = none).
-        max_dt_s: longer gaps between updates count as a restart (seconds)."""
+        output_min/output_max override either side; output_limits=(min, max) is the same as a
+        pair (either may be None), as simple_pid spells it. integral_limit: |integral| bound
+        (None = none). max_dt_s: longer gaps between updates count as a restart (seconds)."""
+        if output_limits is not None:
+            output_min, output_max = output_limits
         for name, value in (("kp", kp), ("ki", ki), ("kd", kd)):
             if not _finite(value):
                 raise ValueError("PID gain %s=%r is not a finite number" % (name, value))
