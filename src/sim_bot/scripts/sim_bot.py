@@ -222,6 +222,12 @@ class SimBotNode:
                        for t, x, y, _, _ in self.sim.target_poses()]
         key = self._render_key(targets)
         stamp = rospy.Time.now()
+        if self.pub_image.get_num_connections() == 0:
+            # Nobody watches the camera (e.g. a LiDAR-only test): keep /image_size, skip the
+            # render and the 0.9 MB message.
+            self.pub_size.publish(Int32MultiArray(data=[self.renderer.camera.width_px,
+                                                        self.renderer.camera.height_px]))
+            return
         if key != self._last_key:      # nothing moved: the last frame is still right
             self._last_image = self.renderer.render(pose, targets)
             self._last_key = key
