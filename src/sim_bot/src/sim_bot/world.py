@@ -224,6 +224,21 @@ class Target:
         self.path_duration_s = sum(leg[2] for leg in legs)
 
     @property
+    def x(self):
+        """Home x (m): where the target stands before its motion starts."""
+        return self.x0
+
+    @property
+    def y(self):
+        """Home y (m)."""
+        return self.y0
+
+    @property
+    def yaw(self):
+        """Home heading (rad); billboards always face the camera whatever the heading."""
+        return self.yaw0
+
+    @property
     def has_motion(self):
         return self.path_duration_s > 0
 
