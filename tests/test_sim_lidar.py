@@ -91,3 +91,15 @@ def test_noise_is_off_by_default_and_bounded_when_on():
     assert np.array_equal(clean, Lidar2D().scan(room, (0.0, 0.0, 0.0)))
     err = noisy - clean
     assert 0.005 < float(np.std(err)) < 0.015
+
+
+def test_a_blind_sector_behind_the_robot_reads_inf_whatever_the_convention():
+    room = load_world("empty_room")
+    for front in (0.0, 180.0):
+        lidar = Lidar2D(front_angle_deg=front, blind_sector_deg=120.0)
+        ranges = lidar.scan(room, (0.5, -0.3, 0.0))
+        body = np.degrees(np.angle(np.exp(1j * lidar.body_angle_rad(lidar.scan_angles_rad))))
+        behind = np.abs(body) > 180.0 - 60.0 + 1e-6
+        assert np.all(np.isinf(ranges[behind])) and behind.sum() == 119
+        assert np.all(np.isfinite(ranges[~behind]))
+        assert _reading(lidar, ranges, front) == pytest.approx(2.0, abs=0.01)   # ahead still seen

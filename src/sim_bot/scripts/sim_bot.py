@@ -113,7 +113,8 @@ class SimBotNode:
                              range_max_m=get_param("~scan_range_max", 12.0, float, 0.2),
                              front_angle_deg=get_param("~scan_front_angle", 0.0, float),
                              mount_forward_m=get_param("~scan_mount_forward", 0.0, float),
-                             noise_std_m=get_param("~scan_noise", 0.0, float, 0.0))
+                             noise_std_m=get_param("~scan_noise", 0.0, float, 0.0),
+                             blind_sector_deg=get_param("~scan_blind_sector", 0.0, float, 0.0, 360.0))
         self.physics_dt = 1.0 / get_param("~physics_rate", 100.0, float, 10.0, 1000.0)
         self.rates = {"camera": get_param("~camera_rate", 30.0, float, 0.0, 200.0),
                       "scan": get_param("~scan_rate", 10.0, float, 0.0, 100.0),

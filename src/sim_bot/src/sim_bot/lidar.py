@@ -4,7 +4,9 @@ Angle convention (configurable): reading i has the scan angle
 ``angle_min_rad + i * angle_increment_rad`` with angle_min = -pi and 360 readings of 1 degree,
 counter-clockwise positive. ``front_angle_deg`` is the scan angle that points straight ahead of
 the robot: 0 (default, REP 103: 0 = forward, +90 = left) or 180 as on the thesis robot, whose
-LiDAR is mounted backwards so that +-180 is straight ahead. Ranges outside
+LiDAR is mounted backwards so that +-180 is straight ahead. ``blind_sector_deg`` (default 0)
+blanks a sector centred straight behind the robot, as the thesis robot's antenna does (120).
+Ranges outside
 [range_min_m, range_max_m] (nothing hit, or closer than the sensor can measure) are reported as
 +inf, as rplidar_ros reports invalid readings.
 """
@@ -19,7 +21,7 @@ class Lidar2D:
     """Ray-casting scanner; scan(world, robot_pose, circles) -> ranges (m) as a float array."""
 
     def __init__(self, num_readings=360, range_min_m=0.15, range_max_m=12.0, front_angle_deg=0.0,
-                 mount_forward_m=0.0, noise_std_m=0.0, seed=0):
+                 mount_forward_m=0.0, noise_std_m=0.0, seed=0, blind_sector_deg=0.0):
         if num_readings < 1 or not 0 <= range_min_m < range_max_m:
             raise ValueError("need num_readings >= 1 and 0 <= range_min < range_max")
         self.num_readings = int(num_readings)
@@ -34,6 +36,10 @@ class Lidar2D:
         self.scan_angles_rad = self.angle_min_rad + self.angle_increment_rad * np.arange(
             self.num_readings)
         self._rng = np.random.default_rng(seed)
+        # A sector straight behind the robot that reads nothing (+inf), e.g. 120 degrees where
+        # the thesis robot's antenna blocks the LiDAR.
+        behind = np.abs(np.angle(np.exp(1j * (self.body_angle_rad(self.scan_angles_rad) - math.pi))))
+        self.blind = behind < math.radians(blind_sector_deg) / 2.0 - 1e-6   # edges stay valid
 
     def body_angle_rad(self, scan_angle_rad):
         """Direction in the robot frame (0 = forward, CCW) of a scan angle."""
@@ -52,5 +58,6 @@ class Lidar2D:
             ranges = np.minimum(ranges, geometry.ray_circles(origin, dirs, circ[:, :2], circ[:, 2]))
         if self.noise_std_m > 0:
             ranges = ranges + self._rng.normal(0.0, self.noise_std_m, ranges.shape)
-        ranges = np.where((ranges < self.range_min_m) | (ranges > self.range_max_m), np.inf, ranges)
+        ranges = np.where((ranges < self.range_min_m) | (ranges > self.range_max_m) | self.blind,
+                          np.inf, ranges)
         return ranges.astype(np.float32)
