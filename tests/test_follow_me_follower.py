@@ -168,6 +168,28 @@ def test_near_side_obstacle_pushes_gently_away_while_moving_forward():
     assert (out.vy_mps, out.wz_rad_s) == pytest.approx((0.0, -0.5))  # rotating in place: unchanged
 
 
+def test_diagonal_blocked_by_an_obstacle_goes_straight_on_when_the_front_is_open():
+    import math
+    import numpy as np
+    from workshop.follow_me.lidar import LidarSectors
+    angles = np.degrees(-math.pi + math.radians(1.0) * np.arange(360))
+    ranges = np.full(360, 5.0)
+    ranges[(angles > 25) & (angles < 50)] = 0.45  # a box ahead-left, the person beyond it
+    scan = LidarSectors().summarize(ranges, -math.pi, math.radians(1.0))
+    out = drive(active_core(scan=scan), "left", 10, 0.1, scan)
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6, 0.0)) and "straight on" in out.reason
+
+
+def test_forward_blocked_by_an_obstacle_short_of_the_person_sidesteps_to_the_freer_side():
+    scan = clear_scan(d_front=0.55)
+    scan.d_left_m, scan.d_right_m = 1.2, 2.5
+    out = drive(active_core(), "forward", 0, 0.1, scan)
+    assert (out.vx_mps, out.vy_mps, out.wz_rad_s) == pytest.approx((0.0, -0.4, 0.0))
+    assert "sidestep right" in out.reason
+    out = drive(active_core(), "right", 20, 0.1, scan)  # rotating in place: no sidestep
+    assert (out.vy_mps, out.wz_rad_s) == pytest.approx((0.0, -0.5))
+
+
 def test_no_motion_without_a_fresh_scan():
     core = active_core()
     core.on_command(Command("forward", 0), 0.1)

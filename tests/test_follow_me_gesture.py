@@ -62,3 +62,26 @@ def test_bad_sizes_are_ignored():
     assert not det.update(0.0, 0.0, 100.0)
     assert not det.update(0.1, 50.0, float("nan"))
     assert feed(det, oscillations(3), t0=1.0) != []
+
+
+def test_height_changes_break_the_count():
+    # Three width oscillations, but the box is being cut (height jumps) in the middle one.
+    det = GestureDetector()
+    frames = [(70.0, 200.0)] * 12
+    for i in range(3):
+        h = 130.0 if i == 1 else 200.0
+        frames += [(120.0, h)] * 8 + [(70.0, 200.0)] * 8
+    fired = [i for i, (w, h) in enumerate(frames) if det.update(i / FPS, w, h, 320.0)]
+    assert fired == []
+
+
+def test_a_symmetric_widening_around_a_steady_centre_counts():
+    det = GestureDetector()
+    frames = [(70.0, 300.0)] * 12
+    for _ in range(3):
+        frames += [(120.0, 300.0)] * 8 + [(70.0, 300.0)] * 8
+    fired = [i for i, (w, c) in enumerate(frames) if det.update(i / FPS, w, 200.0, c)]
+    assert fired == [52]
+    det.reset()
+    jumpy = [i for i, (w, c) in enumerate(frames) if det.update(i / FPS, w, 200.0, c + (60 if i % 16 < 8 else 0))]
+    assert jumpy == []  # the box jumps 60 px sideways each phase: not arms

@@ -48,7 +48,9 @@ class FollowMeVisionNode(object):
                 window_s=get_param("~gesture_window_s", 6.0, float, 0.5),
                 widen_ratio=get_param("~gesture_widen_ratio", 1.25, float, 1.01),
                 narrow_ratio=get_param("~gesture_narrow_ratio", 1.10, float, 1.0),
-                max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1)),
+                max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1),
+                max_height_change=get_param("~gesture_max_height_change", 0.2, float, 0.0),
+                max_shift_fraction=get_param("~gesture_max_shift_fraction", 0.35, float, 0.0)),
             rules_kw=dict(
                 backward_bottom_px=get_param("~backward_bottom_px", 465.0, float),
                 stop_bottom_px=get_param("~stop_bottom_px", 450.0, float),

@@ -34,6 +34,7 @@ class FollowerParams(object):
         self.fast_angular_speed_rad_s = 0.8  # faster rotation (> 28 deg)
         self.lateral_speed_mps = 0.4      # sideways translation (< 15 deg, avoidance)
         self.near_push_mps = 0.15         # sideways drift away from a side obstacle inside the caution distance
+        self.sidestep_margin_m = 0.15     # forward wanted but the front closer than front_obstacle + this: sidestep
         self.backward_speed_mps = 0.3     # backing up (backward command, front obstacle)
         self.small_angle_deg = 15.0       # below: translate sideways while moving forward
         self.large_angle_deg = 28.0       # above: rotate faster
@@ -179,7 +180,8 @@ class FollowerCore(object):
                 p.scan_timeout_s))
         name, angle_deg = self._motion[0], self._motion[1]
         vx, vy, wz, why = self._motion_for(name, angle_deg, scan.d_front_m)
-        return self._avoid(vx, vy, wz, why, scan, led)
+        wants_forward = name == protocol.FORWARD or angle_deg < p.small_angle_deg
+        return self._avoid(vx, vy, wz, why, scan, led, wants_forward)
 
     def _motion_for(self, name, angle_deg, d_front_m):
         p = self.p
@@ -192,6 +194,11 @@ class FollowerCore(object):
             # travel, not straight ahead (the SPEC's front-distance scaling, turned that way).
             heading_deg = math.degrees(math.atan2(sign * p.lateral_speed_mps, p.linear_speed_mps))
             d_travel = self.scan.min_range_towards(heading_deg, self.front_half_angle_deg)
+            if d_travel < p.front_obstacle_m + p.sidestep_margin_m and v_fwd > 0:
+                # Something close that way, but the camera sees the person farther: an obstacle.
+                # Straight ahead is open: go on forward past it (the side rules keep it away).
+                return v_fwd, 0.0, 0.0, "%s %d deg: obstacle %.2f m that way, straight on" % (
+                    name, angle_deg, d_travel)
             scale = forward_speed(min(d_travel, d_front_m), 1.0, p.front_obstacle_m, p.front_clearance_m)
             return (p.linear_speed_mps * scale, sign * p.lateral_speed_mps * scale, 0.0,
                     "%s %d deg: sideways + forward (travel distance %.2f m)" % (name, angle_deg, d_travel))
@@ -199,7 +206,7 @@ class FollowerCore(object):
             return 0.0, 0.0, sign * p.angular_speed_rad_s, "%s %d deg: rotate slowly" % (name, angle_deg)
         return 0.0, 0.0, sign * p.fast_angular_speed_rad_s, "%s %d deg: rotate fast" % (name, angle_deg)
 
-    def _avoid(self, vx, vy, wz, why, scan, led):
+    def _avoid(self, vx, vy, wz, why, scan, led, wants_forward):
         """SPEC 7.2 obstacle rules on top of the commanded motion."""
         p = self.p
         f, l, r = scan.front_blocked, scan.left_blocked, scan.right_blocked
@@ -214,6 +221,13 @@ class FollowerCore(object):
             return Output(-p.backward_speed_mps, 0.0, 0.0, led, self.state, "obstacle in front: back up")
         if l and r:
             return Output(min(vx, v_fwd), 0.0, wz, led, self.state, why + "; obstacles both sides: no sideways")
+        if wants_forward and not (l or r) and scan.d_front_m < p.front_obstacle_m + p.sidestep_margin_m:
+            # The camera sees the person farther ahead (it asks to move forward) but the LiDAR has
+            # something close in front: an obstacle between them. Go round it on the freer side.
+            sign = 1.0 if scan.d_left_m >= scan.d_right_m else -1.0
+            return Output(0.0, sign * p.lateral_speed_mps, 0.0, led, self.state,
+                          "obstacle ahead at %.2f m while following: sidestep %s" % (
+                              scan.d_front_m, "left" if sign > 0 else "right"))
         if l:
             return Output(v_fwd, -p.lateral_speed_mps, wz, led, self.state, "obstacle left: translate right + forward")
         if r:

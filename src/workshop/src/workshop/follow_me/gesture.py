@@ -9,6 +9,9 @@ down most of the time). With hysteresis:
     narrow when aspect <= narrow_ratio * reference
 one oscillation = narrow -> wide -> narrow, the wide phase lasting at most max_wide_s.
 `cycles` oscillations within window_s (6 s) -> gesture. Times are in seconds (message stamps).
+Arms change the width only: when the box height changes by more than max_height_change between
+two frames (the person is being occluded, cut by the frame, walking out of a crop) or its centre
+jumps by more than max_shift_fraction of its width, the count starts again.
 """
 import collections
 
@@ -17,7 +20,8 @@ class GestureDetector(object):
     """Counts width oscillations of one person's box; update() returns True once per gesture."""
 
     def __init__(self, cycles=3, window_s=6.0, widen_ratio=1.25, narrow_ratio=1.10,
-                 max_wide_s=3.0, reference_percentile=20.0, min_samples=4):
+                 max_wide_s=3.0, reference_percentile=20.0, min_samples=4, max_height_change=0.2,
+                 max_shift_fraction=0.35):
         if not 1.0 < narrow_ratio < widen_ratio:
             raise ValueError("need 1 < narrow_ratio < widen_ratio")
         self.cycles = int(cycles)
@@ -27,12 +31,15 @@ class GestureDetector(object):
         self.max_wide_s = float(max_wide_s)
         self.reference_percentile = float(reference_percentile)
         self.min_samples = int(min_samples)
+        self.max_height_change = float(max_height_change)
+        self.max_shift_fraction = float(max_shift_fraction)
         self.reset()
 
     def reset(self):
         self._samples = collections.deque()  # (t_s, aspect)
         self._wide_since_s = None  # time the current wide phase began, None when narrow
         self._cycle_times_s = collections.deque()
+        self._last_box = None  # (cx_px, w_px, h_px) of the previous frame
 
     @property
     def cycle_count(self):
@@ -44,10 +51,19 @@ class GestureDetector(object):
         k = int(round(self.reference_percentile / 100.0 * (len(values) - 1)))
         return values[k]
 
-    def update(self, t_s, width_px, height_px):
-        """Feed the box of one frame. True when this frame completes the gesture."""
+    def update(self, t_s, width_px, height_px, cx_px=None):
+        """Feed the box of one frame (cx_px: its centre, optional). True when this frame
+        completes the gesture."""
         if not (width_px > 0 and height_px > 0):
             return False
+        last, self._last_box = self._last_box, (cx_px, width_px, height_px)
+        if last is not None:
+            height_change = abs(height_px - last[2]) / last[2]
+            shift = abs(cx_px - last[0]) if cx_px is not None and last[0] is not None else 0.0
+            if height_change > self.max_height_change or shift > self.max_shift_fraction * min(width_px, last[1]):
+                self.reset()
+                self._last_box = (cx_px, width_px, height_px)
+                return False
         aspect = float(width_px) / float(height_px)
         self._samples.append((t_s, aspect))
         while self._samples and self._samples[0][0] < t_s - self.window_s:

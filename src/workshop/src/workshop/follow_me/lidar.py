@@ -27,11 +27,11 @@ class ScanSummary(object):
 
     __slots__ = ("d_front_m", "front_blocked", "left_blocked", "right_blocked",
                  "front_points", "left_points", "right_points", "valid_beams", "left_near", "right_near",
-                 "_bearings_deg", "_ranges_m")
+                 "d_left_m", "d_right_m", "_bearings_deg", "_ranges_m")
 
     def __init__(self, d_front_m=float("inf"), front_blocked=False, left_blocked=False,
                  right_blocked=False, front_points=0, left_points=0, right_points=0, valid_beams=0,
-                 left_near=None, right_near=None):
+                 left_near=None, right_near=None, d_left_m=float("inf"), d_right_m=float("inf")):
         self.d_front_m = d_front_m
         self.front_blocked = front_blocked
         self.left_blocked = left_blocked
@@ -42,6 +42,8 @@ class ScanSummary(object):
         self.valid_beams = valid_beams
         self.left_near = left_blocked if left_near is None else left_near
         self.right_near = right_blocked if right_near is None else right_near
+        self.d_left_m = d_left_m    # closest reading in each side sector (m)
+        self.d_right_m = d_right_m
         self._bearings_deg = None  # valid beams only, set by LidarSectors.summarize
         self._ranges_m = None
 
@@ -120,6 +122,8 @@ class LidarSectors(object):
             right_blocked=right_points > self.blocked_min_points,
             front_points=front_points, left_points=left_points, right_points=right_points,
             valid_beams=int(np.count_nonzero(valid)), left_near=left_near, right_near=right_near)
+        summary.d_left_m = float(np.min(ranges[left])) if np.any(left) else float("inf")
+        summary.d_right_m = float(np.min(ranges[right])) if np.any(right) else float("inf")
         summary._bearings_deg = bearing[valid]
         summary._ranges_m = ranges[valid]
         return summary

@@ -133,7 +133,7 @@ class FollowMeVision(object):
             detector = self.gestures.get(tid)
             if detector is None:
                 detector = self.gestures[tid] = GestureDetector(**self._gesture_kw)
-            if detector.update(now_s, track.box.w_px, track.box.h_px):
+            if detector.update(now_s, track.box.w_px, track.box.h_px, track.box.cx_px):
                 gesture_ids.append(tid)
 
         if self.state == WAITING:
