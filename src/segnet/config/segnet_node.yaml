@@ -24,7 +24,7 @@ model_rate: 0.1               # how fast the floor model follows slow changes (p
 min_reference_agreement: 0.6  # share of the reference region that must still look like floor
 relearn_after_frames: 30      # frames of a persistent new look before it is learned as the floor
 top_band_frac: 0.08           # the top band of the image (above the horizon for a camera tilted down)...
-max_top_band_floor_frac: 0.5  # ...may hold at most this share of "floor" (more: a wall up close). 1 = off
+max_top_band_floor_frac: 0.9  # ...may hold at most this share of "floor" (more: a wall up close). 1 = off
 smoothing_alpha: 0.6          # temporal smoothing, weight of the newest frame (1 = none)
 morph_kernel_px: 3            # opening/closing kernel at the working resolution (1 = none)
 min_floor_fraction: 0.002     # a floor region smaller than this share of the image counts as none

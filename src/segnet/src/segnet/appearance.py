@@ -88,7 +88,7 @@ class AppearanceConfig:
         self.min_reference_agreement = 0.6
         self.relearn_after_frames = 30
         self.top_band_frac = 0.08
-        self.max_top_band_floor_frac = 0.5
+        self.max_top_band_floor_frac = 0.9
         self.smoothing_alpha = 0.6
         self.morph_kernel_px = 3
         self.min_floor_fraction = 0.002
