@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: line_follower and line_follow_with_detection on bad input and on target logic.
 
-Feeds synthetic frames (a yellow stripe on grey) straight to the nodes under test, so it needs
+Feeds synthetic frames (a yellow stripe on grey) to both nodes under test at once, so it needs
 neither a camera nor the simulator. Each case checks what /cmd_vel does: a good frame steers
 towards the line; a bad frame (unexpected encoding, empty, size fields that disagree with the
 data, tiny odd-sized frame without a line) or a silent camera stops the robot; the node keeps
@@ -115,15 +115,20 @@ class LineNodesOnBadInput(unittest.TestCase):
         self.assertAlmostEqual(recent[-1][2], expected, delta=0.005)
         self.assertAlmostEqual(recent[-1][1], 0.15, delta=1e-6)
 
-    def assert_stops_and_stays(self, log, within_s=1.0, hold_s=1.0):
-        t = self.wait_for(log, lambda lin, ang: lin == 0.0 and ang == 0.0, within_s)
-        self.assertIsNotNone(t, "robot not stopped within %.1f s" % within_s)
+    def assert_stops_and_stays(self, logs, within_s=1.0, hold_s=1.0):
+        """Every node's /cmd_vel is zero within within_s and stays zero for hold_s."""
         t0 = time.monotonic()
+        for log in logs:
+            t = self.wait_for(log, lambda lin, ang: lin == 0.0 and ang == 0.0, within_s)
+            self.assertIsNotNone(t, "robot not stopped within %.1f s" % within_s)
+        t1 = time.monotonic()
         time.sleep(hold_s)
-        later = log.since(t0)
-        self.assertTrue(later, "node stopped publishing (dead?)")
-        self.assertTrue(all(lin == 0.0 and ang == 0.0 for _, lin, ang in later),
-                        "moved again while the input was bad: %s" % later[-3:])
+        for log in logs:
+            later = log.since(t1)
+            self.assertTrue(later, "node stopped publishing (dead?)")
+            self.assertTrue(all(lin == 0.0 and ang == 0.0 for _, lin, ang in later),
+                            "moved again while the input was bad: %s" % later[-3:])
+        return t1 - t0
 
     def test_1_no_camera_yet_means_zero_twist(self):
         # nothing was fed yet: the node publishes zero Twists (no /image_size either, ever)
@@ -135,6 +140,7 @@ class LineNodesOnBadInput(unittest.TestCase):
         good = array_to_image(line_frame(480), frame_id="camera")
         self.feed.msg = good
         self.assert_moving_towards_line(self.cmd)
+        self.assert_moving_towards_line(self.cmd_det)
 
         bad_encoding = array_to_image(line_frame(480))
         bad_encoding.encoding = "32FC1"
@@ -146,9 +152,10 @@ class LineNodesOnBadInput(unittest.TestCase):
                           ("data shorter than height*step", truncated), ("3x7 frame, no line", odd_small)):
             with self.subTest(frame=name):
                 self.feed.msg = msg
-                self.assert_stops_and_stays(self.cmd)
+                self.assert_stops_and_stays([self.cmd, self.cmd_det])
                 self.feed.msg = array_to_image(line_frame(480), frame_id="camera")
                 self.assert_moving_towards_line(self.cmd)
+                self.assert_moving_towards_line(self.cmd_det)
 
     def test_3_overlay_shows_the_contour_in_green_and_the_centroid(self):
         self.feed.msg = array_to_image(line_frame(200), frame_id="camera")
@@ -172,9 +179,13 @@ class LineNodesOnBadInput(unittest.TestCase):
         self.feed.msg = array_to_image(line_frame(480), frame_id="camera")
         self.assert_moving_towards_line(self.cmd)
         self.feed.msg = None
-        t = self.wait_for(self.cmd, lambda lin, ang: lin == 0.0 and ang == 0.0, 1.5)
-        self.assertIsNotNone(t)
-        self.assertLess(t, 1.0)  # frame_timeout_s 0.5 + the 5 Hz watchdog period
+        t_silent = time.monotonic()
+        time.sleep(1.5)
+        for log in (self.cmd, self.cmd_det):
+            zeros = [t for t, lin, ang in log.since(t_silent) if lin == 0.0 and ang == 0.0]
+            self.assertTrue(zeros, "no zero Twist after the camera went silent")
+            # frame_timeout_s 0.5 + the 5 Hz watchdog period
+            self.assertLess(zeros[0] - t_silent, 1.0)
 
     def test_5_detection_node_ignores_empty_results_and_stops_for_the_target(self):
         self.feed.msg = array_to_image(line_frame(480), frame_id="camera")
