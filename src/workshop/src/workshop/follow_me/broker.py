@@ -43,6 +43,20 @@ def port_open(host, port, timeout_s=0.2):
         return False
 
 
+def _readable_by_broker(directory, path):
+    """Started as root, mosquitto drops to the `mosquitto` user: let that user read the file."""
+    if os.geteuid() != 0:
+        return
+    try:
+        import pwd
+        entry = pwd.getpwnam("mosquitto")
+    except (ImportError, KeyError):
+        return
+    os.chmod(directory, 0o755)
+    os.chown(path, entry.pw_uid, entry.pw_gid)
+    os.chmod(path, 0o600)
+
+
 def write_config(directory, port, bind_address="127.0.0.1", username="", password="",
                  cafile="", certfile="", keyfile=""):
     """Writes mosquitto.conf (and a password file when username is set); returns its path."""
@@ -53,6 +67,7 @@ def write_config(directory, port, bind_address="127.0.0.1", username="", passwor
         passwd = os.path.join(directory, "passwd")
         subprocess.run([find_program("mosquitto_passwd"), "-b", "-c", passwd, username, password],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _readable_by_broker(directory, passwd)
         lines += ["allow_anonymous false", "password_file %s" % passwd]
     else:
         lines.append("allow_anonymous true")
