@@ -21,6 +21,8 @@
   <exec_depend>sim_bot</exec_depend>
   <exec_depend>segnet</exec_depend>
   <exec_depend>jetbot_control_node</exec_depend>
+  <exec_depend>camera_publish</exec_depend>
+  <exec_depend>web_video_server</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>
 </package>
