@@ -8,6 +8,8 @@
    Bare and pipeline runs are interleaved so both see the same machine load; figures: medians,
    pipeline throughput (goal >= 25 fps) and overhead = pipeline median / bare median
    (goal <= 1.15). The overlay drawing is timed separately (only done for a subscriber).
+   CPU time per frame with one inference thread (time.thread_time(): barely affected by other
+   jobs on the machine) gives the frame rate one free core sustains, and the overhead again.
 2. Through a real roscore and the real node: a) isolated frames at 2 Hz: camera stamp -> info
    receive time (the per-frame time including ROS transport); b) frames published at 30 Hz for
    --seconds: output rate of /pose_estimations/info, frames dropped (newest-only), and camera
@@ -91,6 +93,36 @@ def bench_in_process(frames, threads):
           % (ratio, GOAL_OVERHEAD, "ok" if ratio <= GOAL_OVERHEAD else "MISSED"))
     print("overlay drawing (only when subscribed): median %.2f ms" % (1e3 * median(overlay)))
     return fps, ratio
+
+
+def bench_cpu_time(frames):
+    """CPU time per frame with one inference thread (it runs in the calling thread, so
+    time.thread_time() counts it): unlike wall-clock medians it hardly changes when other jobs
+    compete for the cores, and 1 / CPU time is the frame rate one free core sustains."""
+    from morbot_common.image_codec import array_to_image, image_to_bgr
+    from posenet.estimator import PoseEstimator
+    from posenet.messages import people_to_msg
+
+    est = PoseEstimator.from_params(threads=1)
+    msg_in = array_to_image(camera_frame())
+    blob, _, _ = est.preprocess(image_to_bgr(msg_in))
+    for _ in range(3):
+        est.model.run(blob)
+    bare, full = [], []
+    for _ in range(frames):
+        t0 = time.thread_time()
+        est.model.run(blob)
+        t1 = time.thread_time()
+        people = est.estimate(image_to_bgr(msg_in))
+        people_to_msg(people, est.threshold).serialize(io.BytesIO())
+        t2 = time.thread_time()
+        bare.append(t1 - t0)
+        full.append(t2 - t1)
+    m_bare, m_full = median(bare), median(full)
+    print("CPU time per frame, 1 thread: bare model %.1f ms, node pipeline %.1f ms -> %.1f fps on one "
+          "free core (goal >= %.0f), overhead %.3fx (goal <= %.2f)"
+          % (1e3 * m_bare, 1e3 * m_full, 1.0 / m_full, GOAL_FPS, m_full / m_bare, GOAL_OVERHEAD))
+    return m_bare, m_full
 
 
 def free_port():
@@ -216,6 +248,7 @@ def main():
     args = ap.parse_args()
     cv2.setNumThreads(1)
     bench_in_process(args.frames, args.threads)
+    bench_cpu_time(max(20, args.frames // 2))
     if not args.no_node:
         bench_node(args.seconds)
     return 0
