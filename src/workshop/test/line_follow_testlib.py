@@ -101,8 +101,10 @@ def save_plot(world, states, path, title, marks=(), limit_mm=50.0):
 
     fig, (ax, ax_d) = plt.subplots(1, 2, figsize=(13, 5.5), dpi=100,
                                    gridspec_kw={"width_ratios": [1.5, 1]})
-    for poly in world.line_polylines:
-        ax.plot(poly[:, 0], poly[:, 1], color="gold", lw=2.5, zorder=1, label="painted line (centre)")
+    for line in world.lines:
+        rgb = np.array(line.color_bgr[::-1]) / 255.0   # the line's own paint colour
+        ax.plot(line.points[:, 0], line.points[:, 1], color=rgb, lw=2.5, alpha=0.6, zorder=1,
+                label="painted line (centre)")
     xs = np.array([s["x"] for s in states])
     ys = np.array([s["y"] for s in states])
     ts = np.array([s["t"] for s in states])
