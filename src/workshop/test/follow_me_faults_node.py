@@ -10,9 +10,13 @@ mosquitto on a free 127.0.0.1 port, autonomous_follower and follow_me_vision nod
 Figures are printed and written to $TEST_ARTIFACTS_DIR/follow_me/faults.txt.
 """
 import os
+import signal
+import subprocess
 import sys
 import time
 import unittest
+
+import psutil
 
 import rospy
 import rostest
@@ -23,7 +27,7 @@ from vision_msgs.msg import Detection2DArray
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import follow_me_testlib as lib  # noqa: E402
 from workshop.follow_me import csv_log  # noqa: E402
-from workshop.follow_me.broker import Mosquitto  # noqa: E402
+from workshop.follow_me.broker import Mosquitto, free_port, port_open  # noqa: E402
 
 FIGURES = []
 
@@ -193,6 +197,58 @@ class FollowMeFaults(unittest.TestCase):
         self.assertIsNotNone(self.rosout.wait_line("/autonomous_follower", "watchdog", t_kill, 1.0))
         self.assertEqual(self.led.colour(), "blue")
         figure("vision node killed -> deactivated (blue light)", self.first_blue_after(t_kill), "s", 3.5)
+
+    def test_6_broker_node_listens_on_127_0_0_1_restarts_mosquitto_and_stops_it(self):
+        port = free_port()
+        log = open(os.path.join(self.art, "follow_me_broker_launch.log"), "w")
+        t0 = time.monotonic()
+        launch = subprocess.Popen(["roslaunch", "workshop", "follow_me_broker.launch", "port:=%d" % port],
+                                  stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            def wait_port(state, timeout_s):
+                deadline = time.monotonic() + timeout_s
+                while time.monotonic() < deadline:
+                    if port_open("127.0.0.1", port) == state:
+                        return True
+                    time.sleep(0.05)
+                return False
+
+            def broker_pids():
+                return [p.pid for p in psutil.Process(launch.pid).children(recursive=True)
+                        if p.name() == "mosquitto"]
+            self.assertTrue(wait_port(True, 30.0), "the broker node did not open port %d" % port)
+            figure("roslaunch follow_me_broker.launch -> broker listening", time.monotonic() - t0, "s")
+            listening = [c.laddr.ip for c in psutil.net_connections("tcp")
+                         if c.laddr and c.laddr.port == port and c.status == psutil.CONN_LISTEN]
+            self.assertEqual(listening, ["127.0.0.1"])
+            tester = lib.MqttTester(port)
+            tester.send("stop")
+            deadline = time.monotonic() + 3.0
+            while not tester.received and time.monotonic() < deadline:
+                time.sleep(0.05)
+            tester.stop()
+            self.assertEqual(len(tester.received), 1)
+            pids = broker_pids()
+            self.assertEqual(len(pids), 1)
+            t_kill = time.monotonic()
+            os.kill(pids[0], signal.SIGKILL)
+            self.assertTrue(wait_port(False, 5.0))
+            self.assertTrue(wait_port(True, 10.0), "mosquitto was not restarted")
+            figure("mosquitto killed -> restarted by the broker node", time.monotonic() - t_kill, "s")
+            new_pids = broker_pids()
+            self.assertEqual(len(new_pids), 1)
+            self.assertNotEqual(new_pids, pids)
+            os.killpg(launch.pid, signal.SIGINT)
+            launch.wait(20.0)
+            self.assertFalse(psutil.pid_exists(new_pids[0]) and
+                             psutil.Process(new_pids[0]).status() != psutil.STATUS_ZOMBIE,
+                             "mosquitto outlived the launch")
+            self.assertFalse(port_open("127.0.0.1", port))
+        finally:
+            if launch.poll() is None:
+                os.killpg(launch.pid, signal.SIGKILL)
+                launch.wait()
+            log.close()
 
 
 if __name__ == "__main__":

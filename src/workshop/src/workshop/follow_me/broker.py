@@ -16,6 +16,17 @@ import time
 _SEARCH_DIRS = ("/usr/sbin", "/usr/local/sbin", "/usr/bin", "/usr/local/bin")
 
 
+def _die_with_parent():
+    """preexec_fn: on Linux, mosquitto gets SIGTERM when the process that started it dies, so a
+    node killed hard (SIGKILL) does not leave a broker behind holding the port."""
+    try:
+        import ctypes
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def find_program(name):
     """Path of a mosquitto program (Debian puts mosquitto in /usr/sbin, often not on PATH)."""
     found = shutil.which(name)
@@ -96,7 +107,8 @@ class Mosquitto(object):
     def start(self, timeout_s=5.0):
         log = open(self.log_path, "a")
         self.proc = subprocess.Popen([find_program("mosquitto"), "-c", self.conf_path],
-                                     stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                                     stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                                     preexec_fn=_die_with_parent)
         log.close()
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
