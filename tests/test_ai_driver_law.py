@@ -129,3 +129,14 @@ def test_messages_with_empty_results_are_skipped_not_a_crash():
     law = original_law()
     assert law.update(cands, 1.0).angular_z == pytest.approx(-0.04)
     assert candidates_from_msg(Detection2DArray()) == []
+
+
+def test_target_id_accepts_ids_and_class_names_and_refuses_the_rest():
+    from detectnet.labels import ClassLabels
+    from workshop.ai_driver_law import resolve_target_id
+    labels = ClassLabels.load()
+    assert resolve_target_id(1) == 1 and resolve_target_id("18") == 18 and resolve_target_id(47.0) == 47
+    assert resolve_target_id("dog", labels) == 18 and resolve_target_id(" Teddy Bear ", labels) == 88
+    for bad in ("unicorn", "", None, -3, True, 2.5, [1]):
+        with pytest.raises(ValueError):
+            resolve_target_id(bad, labels)

@@ -2,7 +2,7 @@
 # The law (SPEC 5.1): angular.z = -angular_gain * (center_x - width/2)
 #                     linear.x  = -linear_gain * ((size_x + size_y)/2 - desired_size_fraction * width)
 # On the JetBot both are motor values (left = x - z, right = x + z, each in [-1, 1]).
-target_id: 1                  # class id to follow (detectnet/data/ssd_coco_labels.txt: 1 person, 18 dog, 47 cup, ...)
+target_id: 1                  # class to follow: an id of detectnet/data/ssd_coco_labels.txt (1 person, 18 dog, 47 cup, ...) or a name ("dog")
 angular_gain: 0.0005          # angular.z per px of horizontal error (the original's value)
 # The original's 0.0009 moves a JetBot at ~0.015 m/s when the person is 0.3 m too far (time constant
 # ~20 s; in sim_bot it never keeps up with a walking person). 0.02 settles in ~2 s and keeps a person

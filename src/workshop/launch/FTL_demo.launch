@@ -11,7 +11,7 @@
   <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
   <arg name="world" default="room_person_walk"/>  <!-- sim world (sim_bot/worlds/<name>.yaml or a path) -->
   <arg name="camera_type" default="jetbot"/>
-  <arg name="target_id" default="1"/>             <!-- class to follow (detectnet/data/ssd_coco_labels.txt: 1 person) -->
+  <arg name="target_id" default="1"/>             <!-- class to follow: id (detectnet/data/ssd_coco_labels.txt: 1 person) or name (dog) -->
   <arg name="config" default="$(find workshop)/config/ai_driver.yaml"/>
   <arg name="detectnet_config" default="$(find detectnet)/config/detectnet.yaml"/>
   <arg name="threshold" default="0.5"/>           <!-- detectnet's minimum confidence -->

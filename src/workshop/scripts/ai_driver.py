@@ -6,7 +6,7 @@ Subscribes /detections/info (vision_msgs/Detection2DArray, from detectnet) and /
 angular.z). One command per detection message: towards the chosen target, or zero when there is
 none. No image size yet, detections older than ~stale_timeout_s, or no detection message for
 that long -> zero Twist with a throttled log line. The control law is workshop.ai_driver_law;
-parameters are in config/ai_driver.yaml (~target_id: class to follow, 1 = person).
+parameters are in config/ai_driver.yaml (~target_id: class id or name to follow, 1 = person).
 """
 import threading
 
@@ -17,16 +17,15 @@ from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
 from workshop.ai_driver_law import (ORIGINAL_ANGULAR_GAIN, ORIGINAL_DESIRED_SIZE_FRACTION,
-                                    ORIGINAL_LINEAR_GAIN, FollowLeaderLaw, candidates_from_msg)
+                                    ORIGINAL_LINEAR_GAIN, FollowLeaderLaw, candidates_from_msg,
+                                    resolve_target_id)
 
 LOG_PERIOD_S = 5.0
 
 
 class AIDriverNode:
     def __init__(self):
-        if not rospy.has_param("~target_id"):
-            rospy.logwarn("AI_driver: parameter ~target_id is not set; following class 1 (person)")
-        target_id = get_param("~target_id", 1, int, 0)
+        target_id = self._target_id()
         self.law = FollowLeaderLaw(
             target_id=target_id,
             angular_gain=get_param("~angular_gain", ORIGINAL_ANGULAR_GAIN, float),
@@ -56,6 +55,24 @@ class AIDriverNode:
                       "size %.2f x width, limits linear %.2f (reverse %.2f) angular %.2f", law.target_id,
                       topic, law.angular_gain, law.linear_gain, law.desired_size_fraction, law.max_linear,
                       law.max_reverse, law.max_angular)
+
+    @staticmethod
+    def _target_id():
+        """~target_id: a class id or a class name ("dog"); missing or unknown -> 1 (person)."""
+        if not rospy.has_param("~target_id"):
+            rospy.logwarn("AI_driver: parameter ~target_id is not set; following class 1 (person)")
+            return 1
+        value = rospy.get_param("~target_id")
+        try:
+            from detectnet.labels import ClassLabels
+            labels = ClassLabels.load()
+        except (ImportError, IOError, OSError):
+            labels = None
+        try:
+            return resolve_target_id(value, labels)
+        except ValueError as exc:
+            rospy.logwarn("AI_driver: %s; following class 1 (person)", exc)
+            return 1
 
     def on_image_size(self, msg):
         with self._lock:

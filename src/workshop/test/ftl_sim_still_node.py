@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Follow the Leader cases where the robot must not move (rostest node; ~mode picks the case).
 
-- absent_class: target_id is a class that is not in the world (18, dog) with the controller on.
+- absent_class: target_id is a class that is not in the world ("dog", id 18, given by name)
+  with the controller on.
   Every /cmd_vel is zero and the sim robot does not move, while a probe AI_driver started
   without a target_id param (so it warns and follows class 1; output /probe/cmd_vel) gets
   non-zero commands: the person is detected all along.
@@ -82,6 +83,7 @@ class FtlStillTest(unittest.TestCase):
             self.assertGreaterEqual(sum(1 for c in self.probe.msgs if c[1] != 0.0), 4,
                                     "the probe following class 1 did not steer")
             self.assertFalse(rospy.has_param("/AI_driver_probe/target_id"))
+            self.assertEqual(rospy.get_param("/AI_driver/target_id"), "dog")
             # the probe logged its warning at start-up (before this node listened): read its log
             logs = glob.glob(os.path.join(rospkg.get_log_dir(), rospy.get_param("/run_id"),
                                           "AI_driver_probe*.log"))

@@ -53,6 +53,30 @@ def candidates_from_msg(msg):
     return out
 
 
+def resolve_target_id(value, labels=None):
+    """The class id to follow from a parameter value: an int (or a string of digits), or a class
+    name such as "dog" looked up in labels (detectnet.labels.ClassLabels). Raises ValueError with
+    a readable message for anything else."""
+    if isinstance(value, bool):
+        raise ValueError("target_id must be a class id or name, got %r" % (value,))
+    if isinstance(value, int):
+        if value < 0:
+            raise ValueError("target_id must be >= 0, got %d" % value)
+        return value
+    if isinstance(value, float) and value.is_integer() and value >= 0:
+        return int(value)
+    if isinstance(value, str) and value.strip():
+        text = value.strip()
+        if text.isdigit():
+            return int(text)
+        if labels is not None:
+            try:
+                return labels.id(text)
+            except KeyError as exc:
+                raise ValueError(str(exc.args[0]))
+    raise ValueError("target_id must be a class id or name, got %r" % (value,))
+
+
 def _clamp(value, limit):
     return max(-limit, min(limit, value))
 
