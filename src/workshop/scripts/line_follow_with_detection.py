@@ -7,6 +7,7 @@ when the target has been gone `~resume_after_s` seconds (negative = never, as th
 Parameters: see config/line_follow_with_detection.yaml and
 src/workshop/docs/looking_for_something_on_the_line.md.
 """
+import threading
 import time
 
 import rospy
@@ -26,6 +27,7 @@ class LineFollowWithDetection:
         self.detector_timeout_s = get_param("~detector_timeout_s", 2.0, float, 0.1)
         self.logic = TargetStopLogic(target_id, min_score, resume_after_s if resume_after_s >= 0 else None)
         self._last_detections_s = None
+        self._logic_lock = threading.Lock()
         self.line = LineFollowNode(hold=self._hold_reason)
         self._sub = rospy.Subscriber(get_param("~detections_topic", "/detections/info", str),
                                      Detection2DArray, self._on_detections, queue_size=5)
@@ -40,7 +42,8 @@ class LineFollowWithDetection:
     def _on_detections(self, msg):
         now = time.monotonic()
         self._last_detections_s = now
-        event = self.logic.update(msg.detections, now)
+        with self._logic_lock:
+            event = self.logic.update(msg.detections, now)
         if event == "stop":
             self.line.stop()  # at once, not at the next camera frame
             rospy.loginfo("%s: target %d seen (score %.2f): stopped to look at it"

@@ -99,7 +99,7 @@ class LineFollowNode:
         """Zero Twist now (and forget the steering filter)."""
         with self._lock:
             self.controller.stop()
-        self.publish_cmd(0.0, 0.0)
+            self.publish_cmd(0.0, 0.0)
 
     # --- frames ---------------------------------------------------------------------------------
     def _process(self, msg):
@@ -113,15 +113,17 @@ class LineFollowNode:
                                   % (rospy.get_name(), exc))
             return
         detection = self.detector.detect(bgr)
-        hold = self._hold() if self._hold else None
+        # Decide and publish under the lock that stop() takes: a target reported while this
+        # frame was being processed must not be overtaken by this frame's forward command.
         with self._lock:
+            hold = self._hold() if self._hold else None
             if hold:
                 linear, angular = self.controller.stop()
             elif detection.found:
                 linear, angular = self.controller.compute(detection.cx_px, detection.width_px)
             else:
                 linear, angular = self.controller.stop()
-        self.publish_cmd(linear, angular)
+            self.publish_cmd(linear, angular)
         if not detection.found and not hold:
             rospy.logwarn_throttle(LOG_PERIOD_S, "%s: no %s line in view (largest blob %.0f px), stopped"
                                    % (rospy.get_name(), self.settings["line_color"], detection.area_px))
