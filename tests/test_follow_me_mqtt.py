@@ -98,3 +98,18 @@ def test_the_broker_binds_to_127_0_0_1_by_default(broker):
     with open(broker.conf_path) as f:
         conf = f.read()
     assert "listener %d 127.0.0.1" % broker.port in conf and "allow_anonymous true" in conf
+
+
+def test_a_link_started_before_the_broker_connects_once_it_is_up():
+    b = Mosquitto()  # configured, not started yet
+    link = MqttLink(port=b.port, client_id="early")
+    try:
+        link.start()
+        assert not link.wait_connected(1.0)
+        t0 = time.monotonic()
+        b.start()
+        assert link.wait_connected(10.0)
+        print("connected %.2f s after the broker came up" % (time.monotonic() - t0))
+    finally:
+        link.stop()
+        b.cleanup()

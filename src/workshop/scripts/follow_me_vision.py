@@ -78,7 +78,7 @@ class FollowMeVisionNode(object):
             qos=get_param("~mqtt_qos", 1, int, 0, 2),
             reconnect_min_s=get_param("~mqtt_reconnect_min_s", 0.5, float, 0.1),
             reconnect_max_s=get_param("~mqtt_reconnect_max_s", 2.0, float, 0.1))
-        rospy.on_shutdown(self.mqtt.stop)
+        rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
         rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
                          self._on_image_size, queue_size=1)
@@ -88,6 +88,15 @@ class FollowMeVisionNode(object):
         self.status_timer = rospy.Timer(rospy.Duration(1.0), lambda _e: self._publish_status())
         rospy.loginfo("follow_me_vision ready: MQTT %s:%d topic %s; waiting for the gesture or activate",
                       self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+
+    def _shutdown(self):
+        """A vision program that is stopped while following says so: the robot stops at once
+        instead of after its command hold."""
+        with self.lock:
+            following = self.vision.state == "following"
+        if following and self.mqtt.publish(protocol.encode(protocol.STOP, source=self.client_id)):
+            time.sleep(0.1)  # let paho's thread send it
+        self.mqtt.stop()
 
     def _log(self, level, key, text):
         line = self.throttle(key, text)
