@@ -13,6 +13,7 @@
   <arg name="camera_type" default="webcam"/>      <!-- the X3's camera is a USB (UVC) camera -->
   <arg name="start_lidar" default="$(eval not sim)"/>  <!-- real robot: rplidar_ros driver -->
   <arg name="lidar_port" default="/dev/rplidar"/>
+  <arg name="board_port" default="/dev/ttyUSB0"/>  <!-- the ROSMASTER expansion board (USB serial) -->
   <arg name="scan_front_deg" default="$(eval 0.0 if sim else 180.0)"/>  <!-- scan angle straight ahead -->
   <arg name="scan_clockwise" default="false"/>
 
@@ -118,8 +119,10 @@
   </node>
 
   <group if="$(arg with_controller)">
-    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
-      <param name="driver" value="$(eval 'sim' if sim else 'rosmaster')"/>
-    </node>
+    <!-- the Yahboom board (motors, light bar, battery); axis signs etc. in its config -->
+    <include file="$(find jetbot_control_node)/launch/jetbot_controller.launch">
+      <arg name="driver" value="$(eval 'sim' if sim else 'rosmaster')"/>
+      <arg name="port" value="$(arg board_port)"/>
+    </include>
   </group>
 </launch>
