@@ -140,8 +140,11 @@ class PoseEstimator:
                and src.shape[0] % 2 == 0 and src.shape[1] % 2 == 0):
             src = cv2.pyrDown(src)
             factor *= 0.5
+        ratio = min(net_w / float(src.shape[1]), net_h / float(src.shape[0]))
+        # Odd sizes cannot be halved exactly: INTER_AREA then, to avoid aliasing.
+        interpolation = cv2.INTER_AREA if ratio < 0.5 else cv2.INTER_LINEAR
         padded, scale, pad_x, pad_y = letterbox(src, (net_w, net_h), pad_value=0,
-                                                interpolation=cv2.INTER_LINEAR)
+                                                interpolation=interpolation)
         rgb = cv2.cvtColor(padded, cv2.COLOR_BGR2RGB)
         if self.input_layout == "nchw":
             rgb = rgb.transpose(2, 0, 1)
