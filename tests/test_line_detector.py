@@ -192,3 +192,10 @@ def test_threshold_zero_is_the_workshop_pipeline_where_specks_survive():
     img[ys, xs] = PAINT["yellow"]
     assert detector_from_color("yellow", mask_threshold=0)[0].detect(img).found
     assert not detector_from_color("yellow", mask_threshold=127)[0].detect(img).found
+
+
+def test_the_label_says_what_is_really_followed():
+    assert detector_from_color("Red")[0].label == "red"
+    assert detector_from_color("purple")[0].label == "yellow"
+    det, warnings = detector_from_color("purple", [[50, 100, 100, 70, 255, 255]])
+    assert det.label.startswith("custom HSV") and warnings == []

@@ -84,6 +84,7 @@ class LineNodesOnBadInput(unittest.TestCase):
         cls.kp = rospy.get_param("/line_follower/kp")
         cls.cmd = CmdLog("/cmd_vel")
         cls.cmd_det = CmdLog("/det/cmd_vel")
+        cls.cmd_typos = CmdLog("/typos/cmd_vel")
         cls.feed = Feeder("/camera/image_raw")
         cls.det_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=10)
         cls.overlay = []
@@ -217,6 +218,12 @@ class LineNodesOnBadInput(unittest.TestCase):
         self.assertIsNotNone(resumed, "did not resume after the target left")
         self.assertGreater(resumed, 1.4)
         self.assertLess(resumed, 2.5)
+
+
+    def test_6_typos_in_the_parameters_give_warnings_and_the_defaults(self):
+        # line_color purple -> yellow, kp "fast" -> 0.001, damping 5 -> 1, bad hsv_ranges ignored
+        self.feed.msg = array_to_image(line_frame(480), frame_id="camera")
+        self.assert_moving_towards_line(self.cmd_typos)
 
 
 if __name__ == "__main__":

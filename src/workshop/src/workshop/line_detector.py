@@ -135,10 +135,11 @@ class LineDetector:
     erode_iterations, dilate_iterations   morphology with a 3x3 kernel (workshop: 2 and 2)
     min_area_px       contours with a smaller area count as no line (workshop: 0)
     mask_threshold    0..254: blurred mask values above it are line (workshop: 0, see above)
+    label             name of the colour, for log lines
     """
 
     def __init__(self, bands, roi_top_fraction=0.0, blur_ksize_px=5, erode_iterations=2,
-                 dilate_iterations=2, min_area_px=0.0, mask_threshold=127):
+                 dilate_iterations=2, min_area_px=0.0, mask_threshold=127, label="custom HSV"):
         if not bands:
             raise ValueError("LineDetector needs at least one HSV band")
         if not (0.0 <= roi_top_fraction < 1.0):
@@ -146,6 +147,7 @@ class LineDetector:
         if blur_ksize_px < 1 or blur_ksize_px % 2 == 0:
             raise ValueError("blur_ksize_px must be a positive odd number, got %r" % (blur_ksize_px,))
         self.bands = [(np.array(lo, dtype=np.uint8), np.array(hi, dtype=np.uint8)) for lo, hi in bands]
+        self.label = str(label)   # for log lines: the colour name or "custom HSV"
         self.roi_top_fraction = float(roi_top_fraction)
         self.blur_ksize_px = int(blur_ksize_px)
         self.erode_iterations = int(erode_iterations)
@@ -214,14 +216,17 @@ def detector_from_color(line_color, hsv_ranges=None, **kwargs):
     """
     warnings = []
     bands, warning = resolve_color(line_color)
-    if warning:
-        warnings.append(warning)
+    label = DEFAULT_COLOR if warning else str(line_color).strip().lower()
     try:
         custom = parse_hsv_ranges(hsv_ranges)
     except ValueError as exc:
         warnings.append("%s; using line_color bands instead" % exc)
         custom = []
-    return LineDetector(custom or bands, **kwargs), warnings
+    if warning and not custom:  # an unknown name matters only when no custom bands replace it
+        warnings.append(warning)
+    if custom:
+        label = "custom HSV %s" % ([list(lo) + list(hi) for lo, hi in custom],)
+    return LineDetector(custom or bands, label=label, **kwargs), warnings
 
 
 def draw_overlay(bgr, detection, draw_roi=True):

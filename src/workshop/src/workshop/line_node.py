@@ -44,14 +44,14 @@ def read_line_params(default_color=DEFAULT_COLOR):
         rospy.logwarn("~blur_ksize_px must be odd; using 5")
         detector.blur_ksize_px = 5
     for warning in warnings:
-        rospy.logwarn(warning)
+        rospy.logwarn("%s: %s" % (rospy.get_name(), warning))
     controller = LineController(
         kp=get_param("~kp", 0.001, float),
         damping=get_param("~damping", 1.0, float, 1e-3, 1.0),
         linear_speed=get_param("~linear_speed", 0.15, float, -1.0, 1.0),
         max_angular_z=get_param("~max_angular_z", 1.0, float, 0.0, 2.0))
     settings = {
-        "line_color": line_color,
+        "line_color": detector.label,   # what is really followed (yellow for an unknown name)
         "bands": [(tuple(int(v) for v in lo), tuple(int(v) for v in hi)) for lo, hi in detector.bands],
         "frame_timeout_s": get_param("~frame_timeout_s", 0.5, float, 0.05),
         "image_topic": get_param("~image_topic", "/camera/image_raw", str),
