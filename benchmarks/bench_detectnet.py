@@ -83,17 +83,21 @@ def bench_in_process(frames, threads, torchscript=None):
     ratio = m_full / m_bare
     print("NanoDet-g 416x416, onnxruntime, %d threads, %d frames; found %s"
           % (threads, frames, [(d.class_id, round(d.score, 2)) for d in found]))
-    print("bare model: median %.1f ms, p95 %.1f ms" % (1e3 * m_bare, 1e3 * pct(bare, 95)))
-    print("node pipeline (decode+letterbox+model+NMS+Detection2DArray): median %.1f ms, p95 %.1f ms"
-          % (1e3 * m_full, 1e3 * pct(full, 95)))
+    # On a shared machine the minimum is the closest to the uncontended cost; medians carry the load.
+    print("bare model: min %.1f ms, median %.1f ms, p95 %.1f ms"
+          % (1e3 * min(bare), 1e3 * m_bare, 1e3 * pct(bare, 95)))
+    print("node pipeline (decode+letterbox+model+NMS+Detection2DArray): min %.1f ms, median %.1f ms, "
+          "p95 %.1f ms (min ratio %.3f)" % (1e3 * min(full), 1e3 * m_full, 1e3 * pct(full, 95),
+                                            min(full) / min(bare)))
     print("node overhead %.3fx the bare model (goal <= %.2f): %s"
           % (ratio, GOAL_OVERHEAD, "ok" if ratio <= GOAL_OVERHEAD else "MISSED"))
     print("pipeline throughput if alone: %.1f fps" % (1.0 / m_full))
     if tor:
         m_tor = float(np.median(tor))
-        print("same network as TorchScript under torch: median %.1f ms, p95 %.1f ms = %.2fx onnxruntime"
-              " -> default backend: %s" % (1e3 * m_tor, 1e3 * pct(tor, 95), m_tor / m_bare,
-                                           "onnxruntime" if m_bare <= m_tor else "torch"))
+        print("same network as TorchScript under torch: min %.1f ms, median %.1f ms, p95 %.1f ms = %.2fx "
+              "onnxruntime (min %.2fx) -> default backend: %s"
+              % (1e3 * min(tor), 1e3 * m_tor, 1e3 * pct(tor, 95), m_tor / m_bare, min(tor) / min(bare),
+                 "onnxruntime" if m_bare <= m_tor else "torch"))
     return m_bare
 
 
