@@ -1,7 +1,7 @@
 """Centroid tracker (SPEC 7.1): stable ids, 30-frame disappearance tolerance, no id swaps."""
 import math
 
-from workshop.follow_me.tracker import Box, CentroidTracker
+from workshop.follow_me.tracker import Box, CentroidTracker, merge_duplicates, overlap_of_smaller
 
 
 def person(cx, cy=240, w=80, h=200):
@@ -59,3 +59,14 @@ def test_closest_pairs_are_matched_first():
     # box 330 is 70 from track 0 and 30 from track 1.
     tracks = tracker.update([person(330), person(230)])
     assert math.isclose(tracks[0].box.cx_px, 230) and math.isclose(tracks[1].box.cx_px, 330)
+
+
+def test_a_person_reported_twice_is_merged_into_the_better_box():
+    whole = Box(300, 240, 200, 400, 0.8)
+    part = Box(280, 300, 120, 250, 0.6)   # inside the whole figure
+    other = Box(520, 240, 100, 300, 0.7)  # beside it
+    assert overlap_of_smaller(whole, part) == 1.0 and overlap_of_smaller(whole, other) == 0.0
+    assert merge_duplicates([part, other, whole]) == [whole, other]
+    # two people half overlapping are both kept
+    a, b = Box(300, 240, 100, 300, 0.9), Box(360, 240, 100, 300, 0.8)
+    assert merge_duplicates([a, b]) == [a, b]

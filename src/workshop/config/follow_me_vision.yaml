@@ -4,6 +4,7 @@
 person_class_id: 1               # "person" in the SSD COCO labels
 min_score: 0.65                  # detections below this confidence are ignored
 max_disappeared_frames: 30       # ~2 s at 12-14 fps before the target counts as lost
+duplicate_overlap: 0.8           # a person box this much inside a better one is the same person twice: dropped
 max_match_distance_px: 120.0     # a box farther than this (or 0.75 x the box width) is a new person
 acquire_timeout_s: 5.0           # after an outside "activate": wait this long for a person
 missing_stop_after_s: 0.4        # target unseen this long -> "stop" (keeps the robot activated, not driving blind)

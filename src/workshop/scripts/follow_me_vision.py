@@ -40,6 +40,7 @@ class FollowMeVisionNode(object):
             search_max_s=get_param("~search_max_s", 2.0, float, 0.0),
             search_angle_deg=get_param("~search_angle_deg", 20, int, 0, 90),
             reacquire_single_person=get_param("~reacquire_single_person", True, bool),
+            duplicate_overlap=get_param("~duplicate_overlap", 0.8, float, 0.0, 1.0),
             tracker_kw=dict(
                 max_disappeared_frames=get_param("~max_disappeared_frames", 30, int, 0),
                 max_match_distance_px=get_param("~max_match_distance_px", 120.0, float, 1.0)),

@@ -43,6 +43,28 @@ class Box(object):
         return "Box(cx=%.0f, cy=%.0f, w=%.0f, h=%.0f)" % (self.cx_px, self.cy_px, self.w_px, self.h_px)
 
 
+def overlap_of_smaller(a, b):
+    """Intersection area / the smaller box's area, 0..1."""
+    w = min(a.right_px, b.right_px) - max(a.left_px, b.left_px)
+    h = min(a.bottom_px, b.bottom_px) - max(a.cy_px - a.h_px / 2.0, b.cy_px - b.h_px / 2.0)
+    if w <= 0 or h <= 0:
+        return 0.0
+    return (w * h) / min(a.w_px * a.h_px, b.w_px * b.h_px)
+
+
+def merge_duplicates(boxes, max_overlap=0.8):
+    """Drops boxes mostly inside a higher-scoring one (>= max_overlap of the smaller's area).
+
+    Detectors now and then report one person twice (the whole figure and a part of it); as two
+    tracks that would look like a second person on top of the target, i.e. a target switch.
+    """
+    kept = []
+    for box in sorted(boxes, key=lambda b: -b.score):
+        if all(overlap_of_smaller(box, k) < max_overlap for k in kept):
+            kept.append(box)
+    return kept
+
+
 class Track(object):
     """One tracked object: its id, latest box, and how many frames it has been missing."""
 

@@ -21,7 +21,7 @@ tracker's matching distance. With several people in view nobody is guessed.
 from . import protocol
 from .gesture import GestureDetector
 from .safety import TargetSwitchMonitor, collision_probability
-from .tracker import CentroidTracker
+from .tracker import CentroidTracker, merge_duplicates
 from .vision_rules import REFERENCE_WIDTH_PX, VisionCommandRules, scale_box_to_reference
 
 WAITING = "waiting"
@@ -52,6 +52,8 @@ class FollowMeVision(object):
     acquire_timeout_s: after an outside "activate", how long to wait for a person to appear.
     missing_stop_after_s, missing_stop_period_s: "stop" while the target is missing (see above).
     search_max_s, search_angle_deg, reacquire_single_person: see above.
+    duplicate_overlap: a person box lying this much (of its area) inside a better-scoring one is
+        the same person reported twice and is dropped before tracking.
     gesture_edge_margin_px: boxes this close to the left/right frame edge are cut by it, so their
         width says nothing about the arms: they are not fed to the gesture detector.
     tracker_kw, gesture_kw, rules_kw, switch_kw: keyword arguments of the parts.
@@ -60,7 +62,8 @@ class FollowMeVision(object):
     def __init__(self, person_class_id=1, min_score=0.65, collision_stop_probability=0.8,
                  collision_warn_probability=0.5, acquire_timeout_s=5.0, missing_stop_after_s=0.4,
                  missing_stop_period_s=1.0, gesture_edge_margin_px=3.0, search_max_s=2.0,
-                 search_angle_deg=20, reacquire_single_person=True, tracker_kw=None,
+                 search_angle_deg=20, reacquire_single_person=True, duplicate_overlap=0.8,
+                 tracker_kw=None,
                  gesture_kw=None, rules_kw=None, switch_kw=None):
         self.person_class_id = int(person_class_id)
         self.min_score = float(min_score)
@@ -73,6 +76,7 @@ class FollowMeVision(object):
         self.search_max_s = float(search_max_s)
         self.search_angle_deg = int(search_angle_deg)
         self.reacquire_single_person = bool(reacquire_single_person)
+        self.duplicate_overlap = float(duplicate_overlap)
         self._last_seen_box = None
         self._missing_since_s = None
         self._missing_stop_sent_s = None
@@ -117,7 +121,8 @@ class FollowMeVision(object):
         res = FrameResult()
         boxes = [scale_box_to_reference(b, image_width_px, image_height_px)
                  for b in boxes if b.is_valid() and b.score >= self.min_score]
-        people = [b for b in boxes if b.class_id == self.person_class_id]
+        people = merge_duplicates([b for b in boxes if b.class_id == self.person_class_id],
+                                  self.duplicate_overlap)
         others = [b for b in boxes if b.class_id != self.person_class_id]
         tracks = self.tracker.update(people)
         for tid in self.tracker.dropped_ids:
