@@ -4,7 +4,7 @@
   is exact: a pixel is floor when its ray hits the ground plane on drivable floor
   (World.floor_mask) and nothing vertical (wall, box, person) is drawn over it there (the frame
   equals a render of the same world with walls, boxes and targets removed).
-* a real photograph: the Middlebury 2014 "Motorcycle" scene that ships in scikit-image
+* real photographs: the Middlebury 2014 "Motorcycle" scene that ships in scikit-image
   (skimage.data.stereo_motorcycle(), left image, 741x500, a concrete garage floor). Its reference
   floor mask is not drawn by hand but measured: the dataset's ground-truth disparity is fitted
   with a plane on the floor (least squares, refitted on its inliers), and pixels within
@@ -28,11 +28,15 @@ def iou(pred, truth, valid=None):
     return float((pred & truth).sum()) / float(union) if union else 1.0
 
 
-def motorcycle_photo():
-    """(bgr, floor_truth, valid): the photo, its measured floor mask, pixels with ground truth."""
+def motorcycle_photo(side="left"):
+    """(bgr, floor_truth, valid): the photo, its measured floor mask, pixels with ground truth.
+
+    side 'right': the other camera of the stereo pair (a second, independent photo of the same
+    garage, 19 cm to the side); its mask is the left one carried over by the ground-truth
+    disparity (left pixel (x, y) is right pixel (x - d, y)); unmapped pixels are left out."""
     import skimage.data
 
-    left, _right, disp = skimage.data.stereo_motorcycle()
+    left, right, disp = skimage.data.stereo_motorcycle()
     h, w = disp.shape
     yy, xx = np.mgrid[0:h, 0:w].astype(np.float64)
     valid = np.isfinite(disp)
@@ -50,6 +54,15 @@ def motorcycle_photo():
             inliers = valid & (np.abs(disp - plane) < 1.0)
     with np.errstate(invalid="ignore"):
         truth = valid & (np.abs(disp - plane) < PLANE_TOL_PX)
+    if side == "right":
+        ys, xs = np.nonzero(valid)
+        xr = np.round(xs - disp[ys, xs]).astype(int)
+        ok = (xr >= 0) & (xr < w)
+        truth_r = np.zeros_like(truth)
+        valid_r = np.zeros_like(valid)
+        truth_r[ys[ok], xr[ok]] = truth[ys[ok], xs[ok]]
+        valid_r[ys[ok], xr[ok]] = True
+        return np.ascontiguousarray(right[:, :, ::-1]), truth_r, valid_r
     bgr = np.ascontiguousarray(left[:, :, ::-1])
     return bgr, truth, valid
 

@@ -8,7 +8,7 @@ overlay_alpha: 0.45           # tint strength of the floor in /segnet_estimation
 work_width_px: 160            # working resolution (px wide); lower = faster, coarser edges
 blur_px: 3                    # Gaussian blur at the working resolution (1 = none)
 ref_width_frac: 0.4           # reference region width, fraction of the image width (centred)
-ref_height_frac: 0.12         # reference region height above the bottom, fraction of the height
+ref_height_frac: 0.2          # reference region height above the bottom, fraction of the height
 ref_bottom_offset_frac: 0.0   # rows skipped at the bottom (e.g. the robot's own bumper in view)
 grow_lightness_step: 9.0      # largest lightness jump between neighbouring floor pixels (Lab units, 0 = no growing)
 grow_chroma_step: 3.0         # largest chroma (a, b) jump between neighbouring floor pixels

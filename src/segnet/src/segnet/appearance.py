@@ -71,7 +71,7 @@ class AppearanceConfig:
         self.grow_lightness_step = 9.0
         self.grow_chroma_step = 3.0
         self.ref_width_frac = 0.4
-        self.ref_height_frac = 0.12
+        self.ref_height_frac = 0.2
         self.ref_bottom_offset_frac = 0.0
         self.lightness_bins = 8
         self.chroma_bins = 16
