@@ -7,7 +7,7 @@ that changes; skimage's grey cameraman as mono8; an empty grey room; a 16UC1 dep
   - a person (id 1) whose bbox centre follows the photo left and right, with the input header;
   - an empty Detection2DArray for an empty scene (reference nodes publish nothing);
   - the overlay only while subscribed, with boxes drawn;
-  - mono8 works; 16UC1 gets a throttled error naming the encoding and the node keeps working;
+  - mono8 works; rgb8 and bgra8 give the same person as bgr8; 16UC1 gets a throttled error naming the encoding and the node keeps working;
   - vision_info (latched) and the class labels on the parameter server;
   - a missing model file: the node exits non-zero with one error naming the file.
 """
@@ -171,6 +171,24 @@ class DetectNetNodeTest(unittest.TestCase):
             people = [d for d in m.detections if d.results[0].id == 1]
             self.assertTrue(people, "no person in the mono8 cameraman frame")
             self.assertGreaterEqual(people[0].results[0].score, 0.5)
+
+    def test_4b_rgb8_and_bgra8_frames_give_the_same_person_as_bgr8(self):
+        frame = frame_with_photo(self.photo, 180)
+        results = {}
+        for encoding, data in (("bgr8", frame), ("rgb8", frame[:, :, ::-1]),
+                               ("bgra8", np.dstack([frame, np.full((H, W), 255, np.uint8)]))):
+            msgs = self.show_and_collect(array_to_image(data, encoding=encoding), encoding, n=2)
+            self.assertGreaterEqual(len(msgs), 2, encoding)
+            people = [d for d in msgs[-1].detections if d.results[0].id == 1]
+            self.assertEqual(len(people), 1, encoding)
+            results[encoding] = (people[0].results[0].score, people[0].bbox.center.x, people[0].bbox.size_x)
+        ref = results["bgr8"]
+        # The decoded BGR pixels are identical, so the results must be too (a swapped channel order
+        # moves the score by ~0.005 and the box width by ~5 px on this frame).
+        for encoding, got in results.items():
+            self.assertAlmostEqual(got[0], ref[0], delta=1e-5, msg=encoding)
+            self.assertAlmostEqual(got[1], ref[1], delta=1e-3, msg=encoding)
+            self.assertAlmostEqual(got[2], ref[2], delta=1e-3, msg=encoding)
 
     def test_5_unsupported_encoding_is_rejected_with_an_error_and_the_node_keeps_running(self):
         depth = Image()
