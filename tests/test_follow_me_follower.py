@@ -188,6 +188,11 @@ def test_forward_blocked_by_an_obstacle_short_of_the_person_sidesteps_to_the_fre
     assert "sidestep right" in out.reason
     out = drive(active_core(), "right", 20, 0.1, scan)  # rotating in place: no sidestep
     assert (out.vy_mps, out.wz_rad_s) == pytest.approx((0.0, -0.5))
+    core = active_core()
+    drive(core, "forward", 0, 0.1, scan)
+    core.on_scan(scan, 0.7)
+    out = core.step(0.7)  # the same command 0.6 s later, not renewed: no guessing, the SPEC scaling
+    assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6 * 0.05 / 1.3, 0.0)) and "sidestep" not in out.reason
 
 
 def test_no_motion_without_a_fresh_scan():

@@ -8,6 +8,7 @@ fast_angular_speed_rad_s: 0.8    # faster rotation, command angle > 28 deg
 lateral_speed_mps: 0.4           # sideways translation (angle < 15 deg, obstacle avoidance)
 near_push_mps: 0.15              # sideways drift away from a side obstacle inside lateral_caution_m
 sidestep_margin_m: 0.15          # asked forward but the front closer than front_obstacle_m + this: sidestep round it
+fresh_command_s: 0.4             # ... only on a command this recent (a held one may mean the person is that close thing)
 backward_speed_mps: 0.3          # backing up (confirmed backward, obstacle in front)
 small_angle_deg: 15.0            # below: translate sideways while moving forward
 large_angle_deg: 28.0            # above: rotate faster

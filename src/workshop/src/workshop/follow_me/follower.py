@@ -35,6 +35,7 @@ class FollowerParams(object):
         self.lateral_speed_mps = 0.4      # sideways translation (< 15 deg, avoidance)
         self.near_push_mps = 0.15         # sideways drift away from a side obstacle inside the caution distance
         self.sidestep_margin_m = 0.15     # forward wanted but the front closer than front_obstacle + this: sidestep
+        self.fresh_command_s = 0.4        # going round an obstacle only on a command this recent (the camera's view is current)
         self.backward_speed_mps = 0.3     # backing up (backward command, front obstacle)
         self.small_angle_deg = 15.0       # below: translate sideways while moving forward
         self.large_angle_deg = 28.0       # above: rotate faster
@@ -179,11 +180,13 @@ class FollowerCore(object):
             return Output(0.0, 0.0, 0.0, led, self.state, "no LiDAR scan for %.1f s: holding still" % (
                 p.scan_timeout_s))
         name, angle_deg = self._motion[0], self._motion[1]
-        vx, vy, wz, why = self._motion_for(name, angle_deg, scan.d_front_m)
-        wants_forward = name == protocol.FORWARD or angle_deg < p.small_angle_deg
+        # A held command may be stale: the person may by now be the close thing ahead.
+        fresh_cmd = now_s - self._motion[2] <= p.fresh_command_s
+        vx, vy, wz, why = self._motion_for(name, angle_deg, scan.d_front_m, fresh_cmd)
+        wants_forward = fresh_cmd and (name == protocol.FORWARD or angle_deg < p.small_angle_deg)
         return self._avoid(vx, vy, wz, why, scan, led, wants_forward)
 
-    def _motion_for(self, name, angle_deg, d_front_m):
+    def _motion_for(self, name, angle_deg, d_front_m, fresh_cmd=True):
         p = self.p
         v_fwd = forward_speed(d_front_m, p.linear_speed_mps, p.front_obstacle_m, p.front_clearance_m)
         if name == protocol.FORWARD:
@@ -194,7 +197,7 @@ class FollowerCore(object):
             # travel, not straight ahead (the SPEC's front-distance scaling, turned that way).
             heading_deg = math.degrees(math.atan2(sign * p.lateral_speed_mps, p.linear_speed_mps))
             d_travel = self.scan.min_range_towards(heading_deg, self.front_half_angle_deg)
-            if d_travel < p.front_obstacle_m + p.sidestep_margin_m and v_fwd > 0:
+            if fresh_cmd and d_travel < p.front_obstacle_m + p.sidestep_margin_m and v_fwd > 0:
                 # Something close that way, but the camera sees the person farther: an obstacle.
                 # Straight ahead is open: go on forward past it (the side rules keep it away).
                 return v_fwd, 0.0, 0.0, "%s %d deg: obstacle %.2f m that way, straight on" % (
