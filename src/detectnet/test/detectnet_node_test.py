@@ -14,6 +14,7 @@ that changes; skimage's grey cameraman as mono8; an empty grey room; a 16UC1 dep
 import os
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import unittest
@@ -218,7 +219,7 @@ class DetectNetNodeTest(unittest.TestCase):
         self.assertEqual((labels[0], labels[1], labels[90]), ("unlabeled", "person", "toothbrush"))
 
     def test_7_a_missing_model_file_gives_one_clear_error_and_a_non_zero_exit(self):
-        missing = "/tmp/detectnet_test_no_such_model_%d.onnx" % os.getpid()
+        missing = os.path.join(tempfile.gettempdir(), "detectnet_test_no_such_model_%d.onnx" % os.getpid())
         cmd = ["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet_missing_model",
                "_model_path:=" + missing, "_input_topic:=/unused_image"]
         t0 = time.monotonic()
