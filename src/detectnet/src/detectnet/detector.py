@@ -15,8 +15,19 @@ from morbot_common.inference import load_model
 from . import nanodet
 from .labels import COCO80_TO_SSD_ID
 
-MODELS_DIR = os.path.join(
-    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "models")
+def _models_dir():
+    """src/detectnet/models in a source/devel workspace; share/detectnet/models once installed."""
+    here = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "models")
+    if os.path.isdir(here):
+        return here
+    try:
+        import rospkg
+        return os.path.join(rospkg.RosPack().get_path("detectnet"), "models")
+    except Exception:  # no ROS package path: keep the source layout in the error message
+        return here
+
+
+MODELS_DIR = _models_dir()
 
 # model_name -> what the detector needs to know about it. 'ssd-mobilenet-v2' is the reference
 # node's default name: students' launch files that pass it get the shipped COCO detector.
