@@ -23,7 +23,6 @@ Usage:
          [--outputs Identity:0,...] [--fix-input-shape input:1,256,256,3]
 """
 import argparse
-import base64
 import json
 import os
 import subprocess
