@@ -32,17 +32,18 @@ def read_line_params(default_color=DEFAULT_COLOR):
     """
     line_color = get_param("~line_color", default_color, str)
     hsv_ranges = rospy.get_param("~hsv_ranges", [])
+    blur_ksize_px = get_param("~blur_ksize_px", 5, int, 1, 31)
+    if blur_ksize_px % 2 == 0:  # a Gaussian kernel needs an odd size
+        rospy.logwarn("%s: ~blur_ksize_px=%d must be odd; using 5" % (rospy.get_name(), blur_ksize_px))
+        blur_ksize_px = 5
     detector, warnings = detector_from_color(
         line_color, hsv_ranges,
         roi_top_fraction=get_param("~roi_top_fraction", 0.8, float, 0.0, 0.95),
-        blur_ksize_px=get_param("~blur_ksize_px", 5, int, 1, 31),
+        blur_ksize_px=blur_ksize_px,
         erode_iterations=get_param("~erode_iterations", 2, int, 0, 20),
         dilate_iterations=get_param("~dilate_iterations", 2, int, 0, 20),
         min_area_px=get_param("~min_area_px", 0.0, float, 0.0),
         mask_threshold=get_param("~mask_threshold", 127, int, 0, 254))
-    if detector.blur_ksize_px % 2 == 0:
-        rospy.logwarn("~blur_ksize_px must be odd; using 5")
-        detector.blur_ksize_px = 5
     for warning in warnings:
         rospy.logwarn("%s: %s" % (rospy.get_name(), warning))
     controller = LineController(
@@ -73,7 +74,6 @@ class LineFollowNode:
         self._hold = hold
         self._lock = threading.Lock()
         self._last_frame_s = None
-        self._lost_logged = False
         self.proc_times_s = []
         self.cmd_pub = rospy.Publisher(self.settings["cmd_vel_topic"], Twist, queue_size=1)
         self.overlay_pub = rospy.Publisher(self.settings["overlay_topic"], Image, queue_size=1)
