@@ -58,8 +58,10 @@ class FollowMeFaults(unittest.TestCase):
                                       mqtt_port=cls.port, log_dir=cls.log_dir)
         cls.vision = None
         cls.start_vision()
-        cls.scans = lib.Periodic(lambda: cls.scan_pub.publish(lib.clear_scan()), 10.0)
-        cls.dets = lib.Periodic(lambda: cls.det_pub.publish(lib.person_detections()), 12.0)
+        cls.scan_msg = staticmethod(lib.clear_scan)          # swapped by the bad-input tests
+        cls.det_msg = staticmethod(lib.person_detections)
+        cls.scans = lib.Periodic(lambda: cls.scan_pub.publish(cls.scan_msg()), 10.0)
+        cls.dets = lib.Periodic(lambda: cls.det_pub.publish(cls.det_msg()), 12.0)
         cls.mqtt = lib.MqttTester(cls.port)
         for rec in (cls.follower_status, cls.vision_status):
             lib.wait_status(rec, lambda s: s.get("mqtt_connected"), 30.0)
@@ -197,6 +199,59 @@ class FollowMeFaults(unittest.TestCase):
         self.assertIsNotNone(self.rosout.wait_line("/autonomous_follower", "watchdog", t_kill, 1.0))
         self.assertEqual(self.led.colour(), "blue")
         figure("vision node killed -> deactivated (blue light)", self.first_blue_after(t_kill), "s", 3.5)
+
+    def test_3a_lidar_gone_or_garbage_stops_the_robot_and_it_resumes_when_scans_return(self):
+        self.activate_and_wait_moving()
+        for label, bad in (("no scans", None), ("empty scans", "empty"), ("NaN angle step", "nan")):
+            def bad_scan(kind=bad):
+                msg = lib.clear_scan()
+                if kind == "empty":
+                    msg.ranges = []
+                elif kind == "nan":
+                    msg.angle_increment = float("nan")
+                return msg
+            t0 = time.monotonic()
+            if bad is None:
+                self.scans.stop()
+            else:
+                type(self).scan_msg = staticmethod(bad_scan)
+            time.sleep(1.5)
+            dt = self.cmd_vel.first_zero_after(t0)
+            self.assertIsNotNone(dt, label)
+            figure("LiDAR %s -> zero /cmd_vel" % label, dt, "s", 1.0)
+            self.assertLess(dt, 1.0)
+            self.assertEqual(self.led.colour(), "red")
+            if bad is not None:
+                self.assertIsNotNone(self.rosout.wait_line("/autonomous_follower", "unusable LaserScan", t0, 3.0))
+            type(self).scan_msg = staticmethod(lib.clear_scan)
+            if bad is None:
+                type(self).scans = lib.Periodic(lambda: self.scan_pub.publish(type(self).scan_msg()), 10.0)
+            dt = self.cmd_vel.wait_for(lambda m: m.linear.x > 0.5, 3.0)
+            self.assertIsNotNone(dt, "did not resume after %s" % label)
+        self.assertTrue(self.follower.poll() is None, "the follower died")
+        self.deactivate()
+
+    def test_3b_bad_detections_are_skipped_and_the_good_one_followed(self):
+        def messy():
+            msg = lib.person_detections()
+            empty = lib.person_detections().detections[0]
+            del empty.results[:]                      # a Detection2D with no results
+            nan = lib.person_detections(cx_px=float("nan")).detections[0]
+            msg.detections.extend([empty, nan])
+            return msg
+        type(self).det_msg = staticmethod(messy)
+        try:
+            t0 = time.monotonic()
+            self.activate_and_wait_moving()
+            self.assertIsNotNone(self.rosout.wait_line("/follow_me_vision", "empty results list", t0, 3.0))
+            self.assertIsNotNone(self.rosout.wait_line("/follow_me_vision", "bad box", t0, 3.0))
+            time.sleep(0.5)
+            _, m = self.cmd_vel.latest()
+            self.assertAlmostEqual(m.linear.x, 0.6, places=3)  # still following the good box
+            self.assertTrue(self.vision.poll() is None, "the vision node died")
+        finally:
+            type(self).det_msg = staticmethod(lib.person_detections)
+        self.deactivate()
 
     def test_6_broker_node_listens_on_127_0_0_1_restarts_mosquitto_and_stops_it(self):
         port = free_port()
