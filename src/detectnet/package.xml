@@ -13,4 +13,6 @@
   <depend>vision_msgs</depend>
   <depend>morbot_common</depend>
   <test_depend>rostest</test_depend>
+  <test_depend>sim_bot</test_depend>
+  <test_depend>std_srvs</test_depend>
 </package>
