@@ -33,8 +33,10 @@
   <arg name="broker_cafile" default=""/>
 
   <arg name="start_vision" default="true"/>       <!-- false: the vision program runs elsewhere -->
-  <arg name="min_score" default="0.65"/>          <!-- vision side confidence threshold -->
-  <arg name="detect_threshold" default="0.5"/>    <!-- detectnet's own threshold (publishes above it) -->
+  <!-- vision side confidence threshold: 0.65 (thesis) on the robot; the simulated person (a photo
+       seen from 0.25 m height) scores 0.5-0.75 on NanoDet, hence 0.45 in the sim -->
+  <arg name="min_score" default="$(eval 0.45 if sim else 0.65)"/>
+  <arg name="detect_threshold" default="$(eval 0.4 if sim else 0.5)"/>  <!-- detectnet's own threshold -->
   <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
   <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
   <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
@@ -42,7 +44,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
-  <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
+  <arg name="camera_rate" default="15"/>          <!-- sim: camera frames per second (the detector manages 4-10 here) -->
 
   <group if="$(arg start_broker)">
     <node pkg="workshop" type="follow_me_broker.py" name="follow_me_broker" output="screen">
