@@ -56,3 +56,11 @@ def test_plot_from_dead_reckoning_and_from_odometry(tmp_path):
     assert source == "odometry"
     # the L ends near (1, 1) after turning left
     assert abs(traj[-1][1] - 1.0) < 0.15 and abs(traj[-1][2] - 1.0) < 0.15
+
+
+def test_an_unwritable_log_folder_raises_oserror_for_the_node_to_fall_back(tmp_path):
+    import pytest
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(OSError):
+        csv_log.open_run_logs(str(blocker / "logs"))

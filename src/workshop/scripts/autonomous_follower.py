@@ -67,8 +67,12 @@ class AutonomousFollowerNode(object):
         if not log_dir:
             log_dir = os.path.join(os.environ.get("ROS_HOME") or os.path.expanduser("~/.ros"),
                                    "follow_me_logs")
-        self.cmd_log, self.control_log = csv_log.open_run_logs(log_dir)
-        rospy.loginfo("follow-me CSV logs: %s and %s", self.cmd_log.path, self.control_log.path)
+        try:
+            self.cmd_log, self.control_log = csv_log.open_run_logs(log_dir)
+            rospy.loginfo("follow-me CSV logs: %s and %s", self.cmd_log.path, self.control_log.path)
+        except OSError as exc:
+            rospy.logerr("cannot write the CSV logs in %s (%s): running without them", log_dir, exc)
+            self.cmd_log, self.control_log = csv_log.NullLog(), csv_log.NullLog()
 
         self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
         self.led_pub = rospy.Publisher(get_param("~led_topic", "/led", str), ColorRGBA, queue_size=1, latch=True)

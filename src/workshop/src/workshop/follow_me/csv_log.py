@@ -59,6 +59,19 @@ class CsvLog(object):
             self._file = None
 
 
+class NullLog(object):
+    """Stands in when the log folder cannot be written: the robot must not stop for that."""
+
+    path = None
+    rows = 0
+
+    def write(self, **row):
+        pass
+
+    def close(self):
+        pass
+
+
 def open_run_logs(log_dir, stamp=None):
     """(commands CsvLog, control CsvLog) for a new run in log_dir."""
     stamp = stamp or time.strftime("%Y%m%d-%H%M%S")
