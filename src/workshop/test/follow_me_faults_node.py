@@ -41,6 +41,14 @@ def figure(name, value, unit, limit=None):
 class FollowMeFaults(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        try:
+            cls._set_up()
+        except BaseException:
+            cls.tearDownClass()  # unittest does not call it when setUpClass fails
+            raise
+
+    @classmethod
+    def _set_up(cls):
         rospy.init_node("follow_me_faults_test")
         cls.art = lib.artifacts_dir("faults")
         cls.log_dir = os.path.join(cls.art, "csv")
@@ -74,14 +82,16 @@ class FollowMeFaults(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        for p in ("dets", "scans"):
-            getattr(cls, p).stop()
-        cls.mqtt.stop()
-        lib.stop_process(cls.vision)
-        lib.stop_process(cls.follower)
-        cls.broker.cleanup()
-        with open(os.path.join(cls.art, "faults.txt"), "w") as f:
-            f.write("\n".join(FIGURES) + "\n")
+        for name in ("dets", "scans", "mqtt"):
+            if getattr(cls, name, None) is not None:
+                getattr(cls, name).stop()
+        lib.stop_process(getattr(cls, "vision", None))
+        lib.stop_process(getattr(cls, "follower", None))
+        if getattr(cls, "broker", None) is not None:
+            cls.broker.cleanup()
+        if getattr(cls, "art", None):
+            with open(os.path.join(cls.art, "faults.txt"), "w") as f:
+                f.write("\n".join(FIGURES) + "\n")
 
     # -- helpers ----------------------------------------------------------------------------
     def activate_and_wait_moving(self, timeout_s=5.0):

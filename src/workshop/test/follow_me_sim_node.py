@@ -38,6 +38,14 @@ WORLD = "room_obstacles_walk"
 class FollowMeSim(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        try:
+            cls._set_up()
+        except BaseException:
+            cls.tearDownClass()  # unittest does not call it when setUpClass fails
+            raise
+
+    @classmethod
+    def _set_up(cls):
         rospy.init_node("follow_me_sim_test")
         cls.activation = rospy.get_param("~activation", "mqtt")
         cls.follow_s = rospy.get_param("~follow_s", 30.0)
@@ -67,18 +75,23 @@ class FollowMeSim(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        cls.mqtt.stop()
-        if cls.launch.poll() is None:
-            os.killpg(cls.launch.pid, signal.SIGINT)  # roslaunch stops its nodes (sim writes the plot)
+        if getattr(cls, "mqtt", None) is not None:
+            cls.mqtt.stop()
+        launch = getattr(cls, "launch", None)
+        if launch is not None and launch.poll() is None:
+            os.killpg(launch.pid, signal.SIGINT)  # roslaunch stops its nodes (sim writes the plot)
             try:
-                cls.launch.wait(20.0)
+                launch.wait(20.0)
             except subprocess.TimeoutExpired:
-                os.killpg(cls.launch.pid, signal.SIGKILL)
-                cls.launch.wait()
-        cls.launch_log.close()
-        cls.broker.cleanup()
-        with open(os.path.join(cls.art, "figures.txt"), "w") as f:
-            f.write("\n".join(cls.figures) + "\n")
+                os.killpg(launch.pid, signal.SIGKILL)
+                launch.wait()
+        if getattr(cls, "launch_log", None) is not None:
+            cls.launch_log.close()
+        if getattr(cls, "broker", None) is not None:
+            cls.broker.cleanup()
+        if getattr(cls, "art", None):
+            with open(os.path.join(cls.art, "figures.txt"), "w") as f:
+                f.write("\n".join(cls.figures) + "\n")
 
     def figure(self, name, value, unit):
         line = "%-52s %8.3f %s" % (name, value, unit)
