@@ -34,6 +34,7 @@ right_of_px: 330.0               # centroid x above -> right
 collision_stop_probability: 0.8  # another object this likely in the way -> stop
 collision_warn_probability: 0.5  # ... this likely -> warning in the log
 
+detections_timeout_s: 1.0        # following and no /detections/info this long: "stop" (each second)
 log_throttle_s: 2.0
 detections_topic: /detections/info
 image_size_topic: /image_size

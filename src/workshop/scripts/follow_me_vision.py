@@ -85,8 +85,12 @@ class FollowMeVisionNode(object):
                          self._on_image_size, queue_size=1)
         rospy.Subscriber(get_param("~detections_topic", "/detections/info", str), Detection2DArray,
                          self._on_detections, queue_size=5)
-        # Status also without detections (is MQTT up?), once a second.
-        self.status_timer = rospy.Timer(rospy.Duration(1.0), lambda _e: self._publish_status())
+        # Once a second: status also without detections (is MQTT up?), and "stop" while
+        # following when the detector has gone quiet (the robot stops at once instead of after
+        # its hold, and stays activated so that it follows again when detections return).
+        self.detections_timeout_s = get_param("~detections_timeout_s", 1.0, float, 0.1)
+        self.last_detections_s = None
+        self.status_timer = rospy.Timer(rospy.Duration(1.0), self._on_timer)
         rospy.loginfo("follow_me_vision ready: MQTT %s:%d topic %s; waiting for the gesture or activate",
                       self.mqtt.host, self.mqtt.port, self.mqtt.topic)
 
@@ -135,8 +139,20 @@ class FollowMeVisionNode(object):
             boxes.append(box)
         return boxes
 
+    def _on_timer(self, _event):
+        now = time.monotonic()
+        with self.lock:
+            following = self.vision.state == "following"
+        last = self.last_detections_s
+        if following and (last is None or now - last > self.detections_timeout_s):
+            self._log(rospy.logwarn, "no detections", "no /detections/info for %.1f s while following: stop"
+                      % (now - last if last is not None else float("inf")))
+            self.mqtt.publish(protocol.encode(protocol.STOP, source=self.client_id))
+        self._publish_status()
+
     def _on_detections(self, msg):
         now = time.monotonic()
+        self.last_detections_s = now
         boxes = self._boxes(msg)
         with self.lock:
             res = self.vision.process(now, boxes, self.image_size[0], self.image_size[1])

@@ -69,10 +69,16 @@ class FollowMeFaults(unittest.TestCase):
         cls.scan_msg = staticmethod(lib.clear_scan)          # swapped by the bad-input tests
         cls.det_msg = staticmethod(lib.person_detections)
         cls.scans = lib.Periodic(lambda: cls.scan_pub.publish(cls.scan_msg()), 10.0)
-        cls.dets = lib.Periodic(lambda: cls.det_pub.publish(cls.det_msg()), 12.0)
+        cls.dets = lib.Periodic(lambda: cls._publish_detections(), 12.0)
         cls.mqtt = lib.MqttTester(cls.port)
         for rec in (cls.follower_status, cls.vision_status):
             lib.wait_status(rec, lambda s: s.get("mqtt_connected"), 30.0)
+
+    @classmethod
+    def _publish_detections(cls):
+        msg = cls.det_msg()
+        if msg is not None:  # None: the detector is silent
+            cls.det_pub.publish(msg)
 
     @classmethod
     def start_vision(cls):
@@ -168,6 +174,26 @@ class FollowMeFaults(unittest.TestCase):
         notes = [r["note"] for r in rows if r["accepted"] == "0"]
         for _, expected in cases:
             self.assertTrue(any(expected in n for n in notes), expected)
+        self.deactivate()
+
+    def test_3c_detector_silent_stops_the_robot_which_follows_again_when_it_returns(self):
+        self.activate_and_wait_moving()
+        t0 = time.monotonic()
+        type(self).det_msg = staticmethod(lambda: None)
+        try:
+            time.sleep(2.5)
+            dt = self.cmd_vel.first_zero_after(t0)
+            self.assertIsNotNone(dt)
+            figure("detections stop -> zero /cmd_vel", dt, "s", 2.0)
+            self.assertLess(dt, 2.0)
+            self.assertIsNotNone(self.rosout.wait_line("/follow_me_vision", "no /detections/info", t0, 1.0))
+            time.sleep(1.5)  # beyond the robot's 3 s watchdog: the vision side's "stop" kept it activated
+            self.assertEqual(self.led.colour(), "green")
+        finally:
+            type(self).det_msg = staticmethod(lib.person_detections)
+        t1 = time.monotonic()
+        self.assertIsNotNone(self.cmd_vel.wait_for(lambda m: m.linear.x > 0.5, 3.0))
+        figure("detections back -> following again", time.monotonic() - t1, "s")
         self.deactivate()
 
     def test_4_broker_killed_stops_within_3_5_s_and_following_resumes_after_restart(self):
