@@ -19,13 +19,10 @@ from detectnet.detector import DEFAULT_MODEL, Detector
 from detectnet.labels import ClassLabels
 from detectnet.messages import detections_to_msg
 from detectnet.overlay import draw_detections, parse_overlay_flags
-from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.image_codec import array_to_image
+from morbot_common.image_node import CameraFrames
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
-
-LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
-STATS_PERIOD_S = 30.0  # how often the frame rate is logged
 
 
 class DetectNetNode:
@@ -73,28 +70,19 @@ class DetectNetNode:
         info.database_version = 0
         self.vision_info_pub.publish(info)
 
-        self.worker = NewestOnlyWorker(self.process, name="detectnet", on_error=self.on_error)
-        self._stats_last = (rospy.get_time(), 0, 0.0)
-        # buff_size: rospy's default 64 kB would queue a 900 kB frame in pieces, i.e. old frames.
-        self.sub = rospy.Subscriber(input_topic, Image, self.worker.submit, queue_size=1,
-                                    buff_size=2 ** 24)
+        self.camera = CameraFrames("detectnet", input_topic, self.on_frame, self.on_bad_frame)
 
-    def process(self, msg):
-        """Worker thread: one frame in, one Detection2DArray out."""
-        try:
-            bgr = image_to_bgr(msg)
-        except (UnsupportedEncoding, BadImage) as exc:
-            rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: cannot use the frame on %s: %s"
-                                  % (self.sub.resolved_name, exc))
-            # Nothing can be seen in an unreadable frame: consumers stop rather than act on old news.
-            if self.publish_empty:
-                self.info_pub.publish(detections_to_msg([], msg.header))
-            return
+    def on_bad_frame(self, msg):
+        # Nothing can be seen in an unreadable frame: consumers stop rather than act on old news.
+        if self.publish_empty:
+            self.info_pub.publish(detections_to_msg([], msg.header))
+
+    def on_frame(self, msg, bgr):
+        """Worker thread: one decoded frame in, one Detection2DArray out."""
         try:
             detections = self.detector.detect(bgr, self.threshold)
         except Exception as exc:  # a model that fails on one frame must not stop the node
-            rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: the model failed on a %dx%d frame: %s: %s"
-                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            self.camera.log_frame_failure(bgr, exc)
             detections = []
         if detections or self.publish_empty:
             self.info_pub.publish(detections_to_msg(detections, msg.header))
@@ -102,25 +90,6 @@ class DetectNetNode:
             overlay = draw_detections(bgr, detections, self.labels, self.flags)
             self.overlay_pub.publish(array_to_image(overlay, stamp=msg.header.stamp,
                                                     frame_id=msg.header.frame_id))
-        self._log_stats()
-
-    def on_error(self, exc):
-        rospy.logerr_throttle(LOG_PERIOD_S, "detectnet: frame failed: %s: %s" % (type(exc).__name__, exc))
-
-    def _log_stats(self):
-        now = rospy.get_time()
-        last_t, last_n, last_busy = self._stats_last
-        if now - last_t >= STATS_PERIOD_S:
-            n, busy = self.worker.processed, self.worker.busy_s
-            frames = max(n - last_n, 1)
-            rospy.loginfo("detectnet: %.1f frames/s, %.1f ms per frame, %d dropped so far",
-                          (n - last_n) / max(now - last_t, 1e-6), 1000.0 * (busy - last_busy) / frames,
-                          self.worker.dropped)
-            self._stats_last = (now, n, busy)
-
-    def shutdown(self):
-        self.sub.unregister()
-        self.worker.stop()
 
 
 def main():
@@ -129,7 +98,7 @@ def main():
         node = DetectNetNode()
     except SystemExit as exc:
         return int(exc.code or 1)
-    rospy.on_shutdown(node.shutdown)
+    rospy.on_shutdown(node.camera.shutdown)
     rospy.spin()
     return 0
 

@@ -14,8 +14,8 @@ import sys
 import rospy
 from sensor_msgs.msg import Image
 
-from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.image_codec import array_to_image
+from morbot_common.image_node import CameraFrames
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
 from posenet.estimator import DEFAULT_MODEL, MODEL_ALIASES, PoseEstimator
@@ -23,9 +23,6 @@ from posenet.keypoints import KEYPOINT_NAMES
 from posenet.messages import people_to_msg
 from posenet.msg import Pose2DArray
 from posenet.overlay import DEFAULT_OVERLAY_FLAGS, draw_overlay, parse_overlay_flags
-
-LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
-STATS_PERIOD_S = 30.0  # how often the frame rate is logged
 
 
 class PoseNetNode:
@@ -68,53 +65,24 @@ class PoseNetNode:
 
         self.info_pub = rospy.Publisher("/pose_estimations/info", Pose2DArray, queue_size=2)
         self.overlay_pub = rospy.Publisher("/pose_estimations/overlay", Image, queue_size=1)
-        self.worker = NewestOnlyWorker(self.process, name="posenet", on_error=self.on_error)
-        self._stats_last = (rospy.get_time(), 0, 0.0)
-        # buff_size: rospy's default 64 kB would queue a 900 kB frame in pieces, i.e. old frames.
-        self.sub = rospy.Subscriber(input_topic, Image, self.worker.submit,
-                                    queue_size=1, buff_size=2 ** 24)
+        self.camera = CameraFrames("posenet", input_topic, self.on_frame, self.on_bad_frame)
 
-    def process(self, msg):
-        """Worker thread: one frame in, one Pose2DArray out."""
-        try:
-            bgr = image_to_bgr(msg)
-        except (UnsupportedEncoding, BadImage) as exc:
-            rospy.logerr_throttle(LOG_PERIOD_S, "posenet: cannot use the frame on %s: %s"
-                                  % (self.sub.resolved_name, exc))
-            # Nobody can be seen in an unreadable frame: consumers stop rather than act on old news.
-            self.info_pub.publish(people_to_msg([], self.threshold, msg.header))
-            return
+    def on_bad_frame(self, msg):
+        # Nobody can be seen in an unreadable frame: consumers stop rather than act on old news.
+        self.info_pub.publish(people_to_msg([], self.threshold, msg.header))
+
+    def on_frame(self, msg, bgr):
+        """Worker thread: one decoded frame in, one Pose2DArray out."""
         try:
             people = self.estimator.estimate(bgr)
         except Exception as exc:  # a model that fails on one frame must not stop the node
-            rospy.logerr_throttle(LOG_PERIOD_S, "posenet: the model failed on a %dx%d frame: %s: %s"
-                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            self.camera.log_frame_failure(bgr, exc)
             people = []
         self.info_pub.publish(people_to_msg(people, self.threshold, msg.header))
         if self.overlay_pub.get_num_connections() > 0:
             overlay = draw_overlay(bgr, people, self.threshold, self.flags)
             self.overlay_pub.publish(array_to_image(overlay, stamp=msg.header.stamp,
                                                     frame_id=msg.header.frame_id))
-        self._log_stats()
-
-    def on_error(self, exc):
-        """An exception in the worker (e.g. the model failed on a frame): log it, throttled."""
-        rospy.logerr_throttle(LOG_PERIOD_S, "posenet: frame failed: %s: %s" % (type(exc).__name__, exc))
-
-    def _log_stats(self):
-        now = rospy.get_time()
-        last_t, last_n, last_busy = self._stats_last
-        if now - last_t >= STATS_PERIOD_S:
-            n, busy = self.worker.processed, self.worker.busy_s
-            frames = max(n - last_n, 1)
-            rospy.loginfo("posenet: %.1f frames/s, %.1f ms per frame, %d dropped so far",
-                          (n - last_n) / max(now - last_t, 1e-6), 1000.0 * (busy - last_busy) / frames,
-                          self.worker.dropped)
-            self._stats_last = (now, n, busy)
-
-    def shutdown(self):
-        self.sub.unregister()
-        self.worker.stop()
 
 
 def main():
@@ -123,7 +91,7 @@ def main():
         node = PoseNetNode()
     except SystemExit as exc:
         return int(exc.code or 1)
-    rospy.on_shutdown(node.shutdown)
+    rospy.on_shutdown(node.camera.shutdown)
     rospy.spin()
     return 0
 

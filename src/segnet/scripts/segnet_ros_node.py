@@ -19,15 +19,13 @@ import rospy
 from geometry_msgs.msg import Point32
 from sensor_msgs.msg import Image, PointCloud
 
-from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.image_codec import array_to_image
+from morbot_common.image_node import LOG_PERIOD_S, CameraFrames
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
 from segnet.appearance import AppearanceConfig, AppearanceFloorSegmenter
 from segnet.network import IMAGENET_MEAN, IMAGENET_STD, NetworkConfig, NetworkFloorSegmenter
 
-LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
-STATS_PERIOD_S = 30.0  # how often the frame rate is logged
 
 
 def _triple(name, default):
@@ -111,10 +109,8 @@ class SegNetNode:
         self.overlay_pub = rospy.Publisher("/segnet_estimations/overlay", Image, queue_size=1)
         self.class_pub = rospy.Publisher("/segnet_estimations/class_mask", Image, queue_size=1)
         self.colour_pub = rospy.Publisher("/segnet_estimations/color_mask", Image, queue_size=1)
-        self.worker = NewestOnlyWorker(self.process, name="segnet", on_error=self.on_error)
-        self._stats_last = (rospy.get_time(), 0)
-        self.sub = rospy.Subscriber("/camera/image_raw", Image, self.worker.submit,
-                                    queue_size=1, buff_size=2 ** 24)
+        self.camera = CameraFrames("segnet", "/camera/image_raw", self.on_frame,
+                                   self.on_bad_frame)
 
     def _publish_positions(self, header, centroid_px):
         cloud = PointCloud()
@@ -123,20 +119,16 @@ class SegNetNode:
             cloud.points.append(Point32(x=centroid_px[0], y=centroid_px[1], z=0.0))
         self.positions_pub.publish(cloud)
 
-    def process(self, msg):
-        """Worker thread: one frame in, one PointCloud (and the masks) out."""
-        try:
-            bgr = image_to_bgr(msg)
-        except (UnsupportedEncoding, BadImage) as exc:
-            # No floor known for this frame: an empty cloud makes the driving node stop.
-            rospy.logwarn_throttle(LOG_PERIOD_S, "segnet: skipping frame: %s" % exc)
-            self._publish_positions(msg.header, None)
-            return
+    def on_bad_frame(self, msg):
+        # No floor known for this frame: an empty cloud makes the driving node stop.
+        self._publish_positions(msg.header, None)
+
+    def on_frame(self, msg, bgr):
+        """Worker thread: one decoded frame in, one PointCloud (and the masks) out."""
         try:
             result = self.segmenter.segment(bgr)
         except Exception as exc:  # a model that fails on one frame must not stop the node
-            rospy.logerr_throttle(LOG_PERIOD_S, "segnet: segmentation failed on a %dx%d frame: %s: %s"
-                                  % (bgr.shape[1], bgr.shape[0], type(exc).__name__, exc))
+            self.camera.log_frame_failure(bgr, exc, what="segmentation")
             self._publish_positions(msg.header, None)
             return
         self._publish_positions(msg.header, result.centroid_px)
@@ -150,23 +142,6 @@ class SegNetNode:
         if self.overlay_pub.get_num_connections() > 0:
             self.overlay_pub.publish(array_to_image(result.overlay(bgr, self.overlay_alpha),
                                                     stamp=stamp, frame_id=frame))
-        self._log_stats()
-
-    def on_error(self, exc):
-        rospy.logerr_throttle(LOG_PERIOD_S, "segnet: frame failed: %s: %s" % (type(exc).__name__, exc))
-
-    def _log_stats(self):
-        now = rospy.get_time()
-        last_t, last_n = self._stats_last
-        if now - last_t >= STATS_PERIOD_S:
-            n = self.worker.processed
-            rospy.loginfo("segnet: %.1f frames/s processed, %d dropped so far",
-                          (n - last_n) / max(now - last_t, 1e-6), self.worker.dropped)
-            self._stats_last = (now, n)
-
-    def shutdown(self):
-        self.sub.unregister()
-        self.worker.stop()
 
 
 def main():
@@ -175,7 +150,7 @@ def main():
         node = SegNetNode()
     except SystemExit as exc:
         return int(exc.code or 1)
-    rospy.on_shutdown(node.shutdown)
+    rospy.on_shutdown(node.camera.shutdown)
     rospy.spin()
     return 0
 

@@ -1,0 +1,86 @@
+"""The camera side of a perception node: newest-only subscription, decoding, error logs, stats.
+
+detectnet, posenet and segnet all take sensor_msgs/Image frames faster than their network can
+process them. This object holds what they share, so that each node only says what one decoded
+frame turns into:
+
+    self.camera = CameraFrames("detectnet", input_topic, self.on_frame, self.on_bad_frame)
+    ...
+    def on_frame(self, msg, bgr):      # worker thread; bgr: HxWx3 uint8 numpy array
+    def on_bad_frame(self, msg):       # the frame could not be decoded (already logged)
+    rospy.on_shutdown(self.camera.shutdown)
+
+Frames arriving while the worker is busy are dropped (newest only, see frame_worker). Every
+STATS_PERIOD_S it logs "<name>: F frames/s, M ms per frame, D dropped so far".
+"""
+import rospy
+from sensor_msgs.msg import Image
+
+from morbot_common.frame_worker import NewestOnlyWorker
+from morbot_common.image_codec import BadImage, UnsupportedEncoding, image_to_bgr
+
+LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
+STATS_PERIOD_S = 30.0  # how often the frame rate is logged
+# rospy's default 64 kB receive buffer would queue a 900 kB frame in pieces, i.e. old frames.
+IMAGE_BUFF_SIZE_BYTES = 2 ** 24
+
+
+class CameraFrames:
+    """Subscribes `topic` and calls on_frame(msg, bgr) on a worker thread for the newest frame.
+
+    name: prefix of the log lines (the node's short name) and the worker thread's name.
+    on_bad_frame(msg): called (after a throttled error naming the topic) when the frame has an
+    unsupported encoding or inconsistent size; the node publishes its "nothing seen" message.
+    An exception escaping on_frame is logged (throttled) and the node keeps running.
+    """
+
+    def __init__(self, name, topic, on_frame, on_bad_frame, log_period_s=LOG_PERIOD_S,
+                 stats_period_s=STATS_PERIOD_S):
+        self.name = name
+        self.log_period_s = log_period_s
+        self.stats_period_s = stats_period_s
+        self._on_frame = on_frame
+        self._on_bad_frame = on_bad_frame
+        self.worker = NewestOnlyWorker(self._process, name=name, on_error=self.on_error)
+        self._stats_last = (rospy.get_time(), 0, 0.0)  # (time s, frames processed, busy s)
+        self.sub = rospy.Subscriber(topic, Image, self.worker.submit, queue_size=1,
+                                    buff_size=IMAGE_BUFF_SIZE_BYTES)
+
+    def _process(self, msg):
+        """Worker thread: decode, hand over, log the rate now and then."""
+        try:
+            bgr = image_to_bgr(msg)
+        except (UnsupportedEncoding, BadImage) as exc:
+            rospy.logerr_throttle(self.log_period_s, "%s: cannot use the frame on %s: %s"
+                                  % (self.name, self.sub.resolved_name, exc))
+            self._on_bad_frame(msg)
+            return
+        self._on_frame(msg, bgr)
+        self._log_stats()
+
+    def log_frame_failure(self, bgr, exc, what="the model"):
+        """Throttled error for a network/segmenter that raised on one decoded frame."""
+        rospy.logerr_throttle(self.log_period_s, "%s: %s failed on a %dx%d frame: %s: %s"
+                              % (self.name, what, bgr.shape[1], bgr.shape[0],
+                                 type(exc).__name__, exc))
+
+    def on_error(self, exc):
+        """An exception escaped the frame handler: log it, throttled; the worker goes on."""
+        rospy.logerr_throttle(self.log_period_s, "%s: frame failed: %s: %s"
+                              % (self.name, type(exc).__name__, exc))
+
+    def _log_stats(self):
+        now = rospy.get_time()
+        last_t, last_n, last_busy = self._stats_last
+        if now - last_t >= self.stats_period_s:
+            n, busy = self.worker.processed, self.worker.busy_s
+            frames = max(n - last_n, 1)
+            rospy.loginfo("%s: %.1f frames/s, %.1f ms per frame, %d dropped so far", self.name,
+                          (n - last_n) / max(now - last_t, 1e-6),
+                          1000.0 * (busy - last_busy) / frames, self.worker.dropped)
+            self._stats_last = (now, n, busy)
+
+    def shutdown(self):
+        """Stop receiving, then stop the worker (waits for the frame in progress, ≤ 2 s)."""
+        self.sub.unregister()
+        self.worker.stop()
