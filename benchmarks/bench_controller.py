@@ -17,6 +17,7 @@ import tempfile
 import threading
 import time
 
+from benchlib import kill_group
 from jetbot_control_node import rosmaster_protocol as rp
 from jetbot_control_node.controller import MotorController
 from jetbot_control_node.drivers import RosmasterDriver, SimDriver, STOP
@@ -110,8 +111,7 @@ def bench_reader_cpu(duration_s=3.0):
         print("serial reader: %d board frames in %.1f s (%.0f/s), CPU %.1f %% of one core"
               % (frames, wall_s, frames / wall_s, 100.0 * cpu_s / wall_s))
     finally:
-        board.terminate()
-        board.wait(5)
+        kill_group(board, wait_s=5.0)
         for name in os.listdir(tmp):
             os.unlink(os.path.join(tmp, name))
         os.rmdir(tmp)

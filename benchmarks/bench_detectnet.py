@@ -20,33 +20,18 @@ Run: source tools/env.sh && python3 benchmarks/bench_detectnet.py [--frames 60] 
 import argparse
 import io
 import os
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import time
 
 import cv2
 import numpy as np
 
-W, H = 640, 480
+from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, spawn,
+                      start_roscore)
+
 GOAL_OVERHEAD = 1.15
 GOAL_FPS = 20.0
 GOAL_AGE_RATIO = 2.0
-
-
-def camera_frame(left_px=170):
-    import matplotlib
-    photo = cv2.imread(os.path.join(matplotlib.get_data_path(), "sample_data", "grace_hopper.jpg"))
-    photo = cv2.resize(photo, (300, 352))
-    frame = np.full((H, W, 3), 128, np.uint8)
-    frame[64:416, left_px:left_px + 300] = photo
-    return frame
-
-
-def pct(values, q):
-    return float(np.percentile(values, q))
 
 
 def bench_in_process(frames, threads, torchscript=None):
@@ -58,7 +43,7 @@ def bench_in_process(frames, threads, torchscript=None):
 
     det = Detector.create("nanodet", threads=threads)
     torch_model = load_model(torchscript, threads=threads) if torchscript else None
-    msg_in = array_to_image(camera_frame())
+    msg_in = array_to_image(grace_hopper_frame())
     blob, _ = nanodet.preprocess(image_to_bgr(msg_in), det.input_size_px)
     for _ in range(5):  # warm-up: both runtimes allocate on the first runs
         det.model.run(blob)
@@ -85,9 +70,9 @@ def bench_in_process(frames, threads, torchscript=None):
           % (threads, frames, [(d.class_id, round(d.score, 2)) for d in found]))
     # On a shared machine the minimum is the closest to the uncontended cost; medians carry the load.
     print("bare model: min %.1f ms, median %.1f ms, p95 %.1f ms"
-          % (1e3 * min(bare), 1e3 * m_bare, 1e3 * pct(bare, 95)))
+          % (1e3 * min(bare), 1e3 * m_bare, 1e3 * percentile(bare, 95)))
     print("node pipeline (decode+letterbox+model+NMS+Detection2DArray): min %.1f ms, median %.1f ms, "
-          "p95 %.1f ms (min ratio %.3f)" % (1e3 * min(full), 1e3 * m_full, 1e3 * pct(full, 95),
+          "p95 %.1f ms (min ratio %.3f)" % (1e3 * min(full), 1e3 * m_full, 1e3 * percentile(full, 95),
                                             min(full) / min(bare)))
     print("node overhead %.3fx the bare model (goal <= %.2f): %s"
           % (ratio, GOAL_OVERHEAD, "ok" if ratio <= GOAL_OVERHEAD else "MISSED"))
@@ -96,51 +81,19 @@ def bench_in_process(frames, threads, torchscript=None):
         m_tor = float(np.median(tor))
         print("same network as TorchScript under torch: min %.1f ms, median %.1f ms, p95 %.1f ms = %.2fx "
               "onnxruntime (min %.2fx) -> default backend: %s"
-              % (1e3 * min(tor), 1e3 * m_tor, 1e3 * pct(tor, 95), m_tor / m_bare, min(tor) / min(bare),
+              % (1e3 * min(tor), 1e3 * m_tor, 1e3 * percentile(tor, 95), m_tor / m_bare, min(tor) / min(bare),
                  "onnxruntime" if m_bare <= m_tor else "torch"))
     return m_bare
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=3)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def bench_node(seconds, bare_s):
-    port = free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_detectnet_ros_home_")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_detectnet_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        if not rosgraph.is_master_online():
+        if not start_roscore(procs, env, port):
             print("node: roscore did not come up; skipped")
             return
-        procs.append(subprocess.Popen(["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"],
-                                      env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(spawn(["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"], env))
         import rospy
         from sensor_msgs.msg import Image
         from vision_msgs.msg import Detection2DArray
@@ -155,7 +108,7 @@ def bench_node(seconds, bare_s):
             people[0] += any(d.results and d.results[0].id == 1 for d in msg.detections)
 
         rospy.Subscriber("/detections/info", Detection2DArray, on_info, queue_size=100)
-        frames = [array_to_image(camera_frame(x)) for x in (120, 170, 220)]
+        frames = [array_to_image(grace_hopper_frame(x)) for x in (120, 170, 220)]
         deadline = time.time() + 60
         while pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
@@ -186,13 +139,13 @@ def bench_node(seconds, bare_s):
         if iso:
             print("node per frame through ROS (isolated frames at 2 Hz, %d results): median %.1f ms, "
                   "p95 %.1f ms = %.2fx the bare model"
-                  % (len(iso), 1e3 * np.median(iso), 1e3 * pct(iso, 95), np.median(iso) / bare_s))
+                  % (len(iso), 1e3 * np.median(iso), 1e3 * percentile(iso, 95), np.median(iso) / bare_s))
         sent, elapsed, got = publish_for(seconds, 30.0)
         if not got:
             print("node: no /detections/info received")
             return
         rate = len(got) / elapsed
-        p95 = pct(got, 95)
+        p95 = percentile(got, 95)
         print("node with a 30 Hz camera: %d frames in %.1f s, %d Detection2DArray (%.1f/s, goal >= %.0f: "
               "%s), %d with the person, %d frames dropped (newest-only)"
               % (sent, elapsed, len(got), rate, GOAL_FPS, "ok" if rate >= GOAL_FPS else "MISSED",

@@ -17,17 +17,16 @@ Run: source tools/env.sh && python3 benchmarks/bench_ftl_latency.py [--seconds 1
 """
 import argparse
 import os
-import signal
-import socket
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 import cv2
 import numpy as np
 import yaml
+
+from benchlib import grace_hopper_frame, kill_group, private_ros_env, spawn, start_roscore
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "src", "workshop", "config", "ai_driver.yaml")
@@ -37,16 +36,8 @@ POSITIONS = 30
 
 
 def frames():
-    import matplotlib
-    photo = cv2.imread(os.path.join(matplotlib.get_data_path(), "sample_data", "grace_hopper.jpg"))
-    photo = cv2.resize(photo, (300, 352))
-    out = []
-    for i in range(POSITIONS):  # 0..330 px in 30 steps: a distinct box (and command) per frame
-        left = int(round(i * 330.0 / (POSITIONS - 1)))
-        f = np.full((H, W, 3), 128, np.uint8)
-        f[64:416, left:left + 300] = photo
-        out.append(f)
-    return out
+    # 0..330 px in 30 steps: a distinct box (and command) per frame
+    return [grace_hopper_frame(int(round(i * 330.0 / (POSITIONS - 1)))) for i in range(POSITIONS)]
 
 
 def bare_model_ms(n=30):
@@ -64,50 +55,19 @@ def bare_model_ms(n=30):
     return 1e3 * float(np.median(times))
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=3)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def run_chain(seconds):
     with open(CONFIG) as f:
         params = yaml.safe_load(f)
-    port = free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_ftl_ros_home_")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_ftl_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        if not rosgraph.is_master_online():
+        if not start_roscore(procs, env, port):
             print("roscore did not come up; skipped")
             return None
         subprocess.run(["rosparam", "load", CONFIG, "/AI_driver"], env=env, check=True)
         for cmd in (["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"],
                     ["rosrun", "workshop", "ai_driver.py", "__name:=AI_driver"]):
-            procs.append(subprocess.Popen(cmd, env=env, start_new_session=True,
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+            procs.append(spawn(cmd, env))
         import rospy
         from geometry_msgs.msg import Twist
         from sensor_msgs.msg import Image

@@ -13,18 +13,16 @@ Run: source tools/env.sh && python3 benchmarks/bench_line_follow.py [--frames 30
 """
 import argparse
 import os
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import time
 
 import cv2
 import numpy as np
 
+from benchlib import (H, W, kill_group, nearest_rank_percentile, private_ros_env, spawn,
+                      start_roscore)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-W, H = 640, 480
 FRAME_PERIOD_S = 1.0 / 30.0
 YELLOW_BGR = (20, 200, 220)
 
@@ -41,11 +39,6 @@ def realistic_frame(rng, shift_px=0):
         width = int(10 + 40 * y0 / H)
         cv2.line(img, (x0, y0), (x1, y1), YELLOW_BGR, width)
     return img
-
-
-def percentile(values, q):
-    values = sorted(values)
-    return values[min(len(values) - 1, int(round(q / 100.0 * (len(values) - 1))))]
 
 
 def bench_processing(frames):
@@ -74,55 +67,22 @@ def bench_processing(frames):
                 draw_times.append(t2 - t1)
         results[roi] = (times, draw_times)
     for roi, (times, draw_times) in results.items():
-        med = percentile(times, 50)
+        med = nearest_rank_percentile(times, 50)
         print("processing 640x480, roi_top_fraction=%.1f: median %.2f ms, p95 %.2f ms, ratio to 33 ms"
               " frame period %.3f (goal <= 0.15); overlay drawing median %.2f ms"
-              % (roi, 1e3 * med, 1e3 * percentile(times, 95), med / FRAME_PERIOD_S,
-                 1e3 * percentile(draw_times, 50)))
+              % (roi, 1e3 * med, 1e3 * nearest_rank_percentile(times, 95), med / FRAME_PERIOD_S,
+                 1e3 * nearest_rank_percentile(draw_times, 50)))
     return results
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=3)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def bench_latency(seconds):
-    port = free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    ros_home = tempfile.mkdtemp(prefix="bench_line_ros_home_")
-    env["ROS_HOME"] = ros_home
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_line_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        if not rosgraph.is_master_online():
+        if not start_roscore(procs, env, port):
             print("latency: roscore did not come up; skipped")
             return None
-        procs.append(subprocess.Popen(["rosrun", "workshop", "line_follow.py"],
-                                      env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(spawn(["rosrun", "workshop", "line_follow.py"], env))
         import rospy
         from geometry_msgs.msg import Twist
         from sensor_msgs.msg import Image
@@ -171,8 +131,8 @@ def bench_latency(seconds):
             print("latency: no /cmd_vel answers received")
             return None
         print("camera stamp -> /cmd_vel latency over %d answered frames of %d sent at 30 Hz: p50 %.1f ms,"
-              " p95 %.1f ms, max %.1f ms" % (len(latencies), i, 1e3 * percentile(latencies, 50),
-                                            1e3 * percentile(latencies, 95), 1e3 * max(latencies)))
+              " p95 %.1f ms, max %.1f ms" % (len(latencies), i, 1e3 * nearest_rank_percentile(latencies, 50),
+                                            1e3 * nearest_rank_percentile(latencies, 95), 1e3 * max(latencies)))
         return latencies
     finally:
         for p in reversed(procs):

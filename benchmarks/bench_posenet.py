@@ -19,19 +19,15 @@ Run: source tools/env.sh && python3 benchmarks/bench_posenet.py [--frames 100] [
 """
 import argparse
 import io
-import os
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import time
 
 import cv2
 import numpy as np
 import skimage.data
 
-W, H = 640, 480
+from benchlib import H, W, kill_group, percentile, private_ros_env, spawn, start_roscore
+
 GOAL_FPS = 25.0
 GOAL_OVERHEAD = 1.15
 
@@ -46,10 +42,6 @@ def camera_frame(offset_x_px=140):
 
 def median(values):
     return float(np.median(values))
-
-
-def percentile(values, q):
-    return float(np.percentile(values, q))
 
 
 def bench_in_process(frames, threads):
@@ -125,46 +117,14 @@ def bench_cpu_time(frames):
     return m_bare, m_full
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=3)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def bench_node(seconds):
-    port = free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_posenet_ros_home_")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_posenet_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        if not rosgraph.is_master_online():
+        if not start_roscore(procs, env, port):
             print("node: roscore did not come up; skipped")
             return None
-        procs.append(subprocess.Popen(["rosrun", "posenet", "posenet_ros_node.py", "__name:=posenet_node"],
-                                      env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(spawn(["rosrun", "posenet", "posenet_ros_node.py", "__name:=posenet_node"], env))
         import rospy
         from sensor_msgs.msg import Image
         from morbot_common.image_codec import array_to_image

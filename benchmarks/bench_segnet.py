@@ -15,25 +15,18 @@ Run: source tools/env.sh && python3 benchmarks/bench_segnet.py [--frames 200] [-
 import argparse
 import math
 import os
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 import cv2
 import numpy as np
 
+from benchlib import (H, W, kill_group, nearest_rank_percentile, private_ros_env, spawn,
+                      start_roscore)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-W, H = 640, 480
 CAMERA_FPS = 30.0
-
-
-def percentile(values, q):
-    values = sorted(values)
-    return values[min(len(values) - 1, int(round(q / 100.0 * (len(values) - 1))))]
 
 
 def test_frames():
@@ -78,55 +71,23 @@ def bench_processing(n_frames):
         if i >= 10:
             seg_times.append(t1 - t0)
             out_times.append(t2 - t1)
-    med = percentile(seg_times, 50)
+    med = nearest_rank_percentile(seg_times, 50)
     print("appearance method, 640x480 (decode + segment + centroid): median %.2f ms, p95 %.2f ms "
           "-> %.0f fps possible, %.1fx the 30 fps camera" % (
-              1e3 * med, 1e3 * percentile(seg_times, 95), 1.0 / med, (1.0 / med) / CAMERA_FPS))
+              1e3 * med, 1e3 * nearest_rank_percentile(seg_times, 95), 1.0 / med, (1.0 / med) / CAMERA_FPS))
     print("outputs (class mask + colour mask + overlay at 640x480): median %.2f ms, p95 %.2f ms"
-          % (1e3 * percentile(out_times, 50), 1e3 * percentile(out_times, 95)))
+          % (1e3 * nearest_rank_percentile(out_times, 50), 1e3 * nearest_rank_percentile(out_times, 95)))
     return med
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=3)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
 def bench_node(seconds):
-    port = free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_segnet_ros_home_")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_segnet_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        if not rosgraph.is_master_online():
+        if not start_roscore(procs, env, port):
             print("node throughput: roscore did not come up; skipped")
             return None
-        procs.append(subprocess.Popen(["rosrun", "segnet", "segnet_ros_node.py"], env=env,
-                                      start_new_session=True, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.DEVNULL))
+        procs.append(spawn(["rosrun", "segnet", "segnet_ros_node.py"], env))
         import rospy
         from sensor_msgs.msg import Image, PointCloud
         from morbot_common.image_codec import array_to_image

@@ -15,16 +15,14 @@ Run: source tools/env.sh && python3 benchmarks/bench_sim_render.py [--quick]
 import argparse
 import math
 import os
-import signal
-import socket
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 
 import cv2
 
+from benchlib import kill_group, private_ros_env, spawn, start_roscore
 from sim_bot.kinematics import make_model
 from sim_bot.lidar import Lidar2D
 from sim_bot.renderer import Renderer
@@ -73,49 +71,17 @@ def bench_lidar(n=200):
           % (dt, dt * 10 / 10.0))
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _kill_group(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        if proc.poll() is not None:
-            break
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            break
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            pass
-
-
 def bench_node_cpu(world_name, seconds):
     import psutil
     import rospy
     from geometry_msgs.msg import Twist
     from sensor_msgs.msg import Image
 
-    env = dict(os.environ)
-    port = _free_port()
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
-    env["ROS_IP"] = "127.0.0.1"
-    env["ROS_HOME"] = tempfile.mkdtemp(prefix="bench_sim_ros_home_")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    env, port = private_ros_env("bench_sim_ros_home_")
     procs = []
     try:
-        procs.append(subprocess.Popen(["roscore", "-p", str(port)], env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import rosgraph
-        end = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < end:
-            time.sleep(0.2)
-        procs.append(subprocess.Popen(["roslaunch", "sim_bot", "sim_bot.launch", "world:=" + world_name],
-                                      env=env, start_new_session=True,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        start_roscore(procs, env, port)
+        procs.append(spawn(["roslaunch", "sim_bot", "sim_bot.launch", "world:=" + world_name], env))
         rospy.init_node("bench_sim_render", anonymous=True, disable_signals=True)
         stamps = []
         rospy.Subscriber("/camera/image_raw", Image, lambda m: stamps.append(m.header.stamp.to_sec()),
@@ -152,7 +118,7 @@ def bench_node_cpu(world_name, seconds):
     finally:
         rospy.signal_shutdown("benchmark done")
         for p in reversed(procs):
-            _kill_group(p)
+            kill_group(p, wait_s=5.0)
 
 
 def main(argv=None):

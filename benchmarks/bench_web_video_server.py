@@ -15,41 +15,15 @@ Usage: bench_web_video_server.py [--phase-s 8] [--slow-s 60]. Exit status 1 when
 """
 import argparse
 import os
-import signal
 import socket
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 import numpy as np
 import psutil
 
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def start(cmd, env, log_path):
-    log = open(log_path, "w")
-    return subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def stop(proc):
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        if proc.poll() is not None:
-            return
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(3.0)
-        except subprocess.TimeoutExpired:
-            pass
+from benchlib import free_port, kill_group, private_ros_env, spawn, start_roscore
 
 
 class Viewer(threading.Thread):
@@ -114,19 +88,12 @@ def main():
     ap.add_argument("--slow-s", type=float, default=60.0, help="length of the slow-viewer phase")
     args = ap.parse_args()
 
-    ros_home = tempfile.mkdtemp(prefix="bench_wvs_ros_home_")
-    master_port, http_port = free_port(), free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % master_port, ROS_HOME=ros_home,
-               ROS_IP="127.0.0.1")
-    os.environ.update(ROS_MASTER_URI=env["ROS_MASTER_URI"], ROS_HOME=ros_home, ROS_IP="127.0.0.1")
+    env, master_port = private_ros_env("bench_wvs_ros_home_")
+    ros_home, http_port = env["ROS_HOME"], free_port()
     procs = []
     try:
-        procs.append(start(["roscore", "-p", str(master_port)], env, os.path.join(ros_home, "roscore.log")))
-        import rosgraph
-        deadline = time.time() + 20
-        while not rosgraph.is_master_online() and time.time() < deadline:
-            time.sleep(0.2)
-        server = start(["rosrun", "web_video_server", "web_video_server", "_port:=%d" % http_port,
+        start_roscore(procs, env, master_port, log_path=os.path.join(ros_home, "roscore.log"))
+        server = spawn(["rosrun", "web_video_server", "web_video_server", "_port:=%d" % http_port,
                         "_address:=127.0.0.1", "_linger_s:=2.0"], env, os.path.join(ros_home, "server.log"))
         procs.append(server)
 
@@ -235,7 +202,7 @@ def main():
         return 0 if ok else 1
     finally:
         for p in reversed(procs):
-            stop(p)
+            kill_group(p)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,93 @@
+"""Helpers the benchmark scripts share: free ports, process groups, a private roscore,
+percentiles and the test photo frames.
+
+The scripts run as `python3 benchmarks/bench_x.py`, so this directory is on sys.path and they
+import it as `benchlib`. Needs tools/env.sh sourced (rosgraph, roscore on PATH) only for
+start_roscore().
+"""
+import os
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+W, H = 640, 480  # camera frame size, px
+
+
+def free_port():
+    """A TCP port on 127.0.0.1 that is free now (the OS picks it)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def spawn(cmd, env, log_path=None):
+    """Start cmd in its own process group (so kill_group reaches its children too); output
+    goes to log_path, or is discarded when None."""
+    out = open(log_path, "w") if log_path else subprocess.DEVNULL
+    return subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+
+
+def kill_group(proc, wait_s=3.0):
+    """Stop proc's whole process group: SIGINT, then SIGTERM, then SIGKILL, waiting up to
+    wait_s seconds after each for proc to exit."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait_s)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def private_ros_env(prefix):
+    """Point this process and the returned environment (for children) at a new master port on
+    127.0.0.1 with ROS_HOME in a new temp dir; returns (env, port)."""
+    port = free_port()
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
+    env["ROS_IP"] = "127.0.0.1"
+    env["ROS_HOME"] = tempfile.mkdtemp(prefix=prefix)
+    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME")})
+    return env, port
+
+
+def start_roscore(procs, env, port, timeout_s=20.0, log_path=None):
+    """Start `roscore -p port` (appended to procs, for kill_group) and wait up to timeout_s
+    seconds for the master; True once it answers."""
+    procs.append(spawn(["roscore", "-p", str(port)], env, log_path))
+    import rosgraph
+    deadline = time.time() + timeout_s
+    while not rosgraph.is_master_online() and time.time() < deadline:
+        time.sleep(0.2)
+    return rosgraph.is_master_online()
+
+
+def percentile(values, q):
+    """q-th percentile (0-100) with linear interpolation between samples (numpy's default)."""
+    return float(np.percentile(values, q))
+
+
+def nearest_rank_percentile(values, q):
+    """q-th percentile (0-100) as the nearest sample itself (no interpolation)."""
+    values = sorted(values)
+    return values[min(len(values) - 1, int(round(q / 100.0 * (len(values) - 1))))]
+
+
+def grace_hopper_frame(left_px=170):
+    """640x480 BGR frame: matplotlib's Grace Hopper portrait (300x352 px) pasted at x=left_px
+    (0..340), y=64, on mid grey: one person for the detector."""
+    import cv2
+    import matplotlib
+    photo = cv2.imread(os.path.join(matplotlib.get_data_path(), "sample_data", "grace_hopper.jpg"))
+    photo = cv2.resize(photo, (300, 352))
+    frame = np.full((H, W, 3), 128, np.uint8)
+    frame[64:416, left_px:left_px + 300] = photo
+    return frame
