@@ -10,5 +10,6 @@
   <depend>rospy</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
   <test_depend>rostest</test_depend>
 </package>

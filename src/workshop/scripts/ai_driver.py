@@ -11,10 +11,10 @@ parameters are in config/ai_driver.yaml (~target_id: class id or name to follow,
 import threading
 
 import rospy
-from geometry_msgs.msg import Twist
 from std_msgs.msg import Int32MultiArray
 from vision_msgs.msg import Detection2DArray
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.ros_params import get_param
 from workshop.ai_driver_law import (ORIGINAL_ANGULAR_GAIN, ORIGINAL_DESIRED_SIZE_FRACTION,
                                     ORIGINAL_LINEAR_GAIN, FollowLeaderLaw, candidates_from_msg,
@@ -42,7 +42,7 @@ class AIDriverNode:
         self._lock = threading.Lock()
         self._last_msg_s = None
         self._last_kind = None
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "cmd_vel", str), Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "cmd_vel", str))
         rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1)
         topic = get_param("~detections_topic", "/detections/info", str)
@@ -87,7 +87,7 @@ class AIDriverNode:
         with self._lock:
             self._last_msg_s = now_s
             cmd = self.law.update(candidates_from_msg(msg), now_s, stamp_s)
-        self.publish(cmd.linear_x, cmd.angular_z)
+        self.cmd_pub.publish(cmd.linear_x, cmd.angular_z)
         self._log_reason(cmd.reason)
 
     def watchdog(self, _event):
@@ -95,7 +95,7 @@ class AIDriverNode:
         with self._lock:
             silent = self.law.timed_out(self._last_msg_s, now_s)
         if silent:
-            self.publish(0.0, 0.0)
+            self.cmd_pub.publish(0.0, 0.0)
             self._log_reason("no detections for %.1f s" % self.law.stale_timeout_s)
 
     def _log_reason(self, reason):
@@ -106,18 +106,9 @@ class AIDriverNode:
             log("AI_driver: %s%s", "" if reason == "following" else "stopping: ", reason)
         self._last_kind = kind
 
-    def publish(self, linear_x, angular_z):
-        msg = Twist()
-        msg.linear.x = float(linear_x)
-        msg.angular.z = float(angular_z)
-        self.cmd_pub.publish(msg)
-
     def shutdown(self):
         self._timer.shutdown()
-        try:
-            self.publish(0.0, 0.0)
-        except rospy.ROSException:
-            pass
+        self.cmd_pub.stop_at_shutdown()
 
 
 def main():

@@ -8,14 +8,13 @@ cloud. The law is workshop.seg_drive_law (distance from the bottom centre; < 80 
 No floor, no image size yet, or no cloud for ~positions_timeout_s (segnet died) -> zero Twist
 with a log line per change of state. Parameters: config/seg_floor_drive.yaml.
 """
-import math
 import threading
 
 import rospy
-from geometry_msgs.msg import Twist
 from sensor_msgs.msg import PointCloud
 from std_msgs.msg import Int32MultiArray
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.ros_params import get_param
 from workshop.seg_drive_law import (ORIGINAL_ANGULAR_GAIN, ORIGINAL_LINEAR_GAIN, ORIGINAL_MAX_LINEAR,
                                     ORIGINAL_SAFETY_DISTANCE_PX, FloorDriveLaw)
@@ -36,7 +35,7 @@ class SegDriveNode:
         self._size = (0, 0)
         self._last_cloud_s = None
         self._last_reason = None
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "/cmd_vel", str))
         rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1)
         topic = get_param("~positions_topic", "/segnet_estimations/positions", str)
@@ -66,7 +65,7 @@ class SegDriveNode:
             self._last_cloud_s = rospy.get_time()
             width, height = self._size
         linear, angular, reason = self.law.compute(centroid, width, height)
-        self.publish(linear, angular)
+        self.cmd_pub.publish(linear, angular)
         self._log_reason(reason)
 
     def watchdog(self, _event):
@@ -74,7 +73,7 @@ class SegDriveNode:
             last = self._last_cloud_s
         now = rospy.get_time()
         if last is None or now - last > self.timeout_s:
-            self.publish(0.0, 0.0)
+            self.cmd_pub.publish(0.0, 0.0)
             self._log_reason("no floor estimate for %.1f s (is segnet_node running?)" % self.timeout_s)
 
     def _log_reason(self, reason):
@@ -87,18 +86,9 @@ class SegDriveNode:
                 rospy.loginfo("seg_drive: driving towards the floor")
         self._last_reason = kind
 
-    def publish(self, linear_x, angular_z):
-        msg = Twist()
-        msg.linear.x = float(linear_x) if math.isfinite(linear_x) else 0.0
-        msg.angular.z = float(angular_z) if math.isfinite(angular_z) else 0.0
-        self.cmd_pub.publish(msg)
-
     def shutdown(self):
         self._timer.shutdown()
-        try:
-            self.publish(0.0, 0.0)
-        except rospy.ROSException:
-            pass
+        self.cmd_pub.stop_at_shutdown()
 
 
 def main():

@@ -12,9 +12,9 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import Twist
 from sensor_msgs.msg import Image
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.frame_worker import NewestOnlyWorker
 from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
 from morbot_common.ros_params import get_param
@@ -75,7 +75,7 @@ class LineFollowNode:
         self._lock = threading.Lock()
         self._last_frame_s = None
         self.proc_times_s = []
-        self.cmd_pub = rospy.Publisher(self.settings["cmd_vel_topic"], Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(self.settings["cmd_vel_topic"])
         self.overlay_pub = rospy.Publisher(self.settings["overlay_topic"], Image, queue_size=1)
         self._worker = NewestOnlyWorker(self._process, name="line_follow", on_error=self._on_error)
         self._sub = rospy.Subscriber(self.settings["image_topic"], Image, self._worker.submit,
@@ -90,10 +90,7 @@ class LineFollowNode:
 
     # --- publishing -----------------------------------------------------------------------------
     def publish_cmd(self, linear_x, angular_z):
-        msg = Twist()
-        msg.linear.x = float(linear_x)
-        msg.angular.z = float(angular_z)
-        self.cmd_pub.publish(msg)
+        self.cmd_pub.publish(linear_x, angular_z)
 
     def stop(self):
         """Zero Twist now (and forget the steering filter)."""
