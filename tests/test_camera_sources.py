@@ -9,16 +9,7 @@ import pytest
 from camera_publish.sources import (Backoff, CaptureLoop, ImageFileSource, OpenCvSource,
                                     SourceError, apply_flip, jetbot_pipeline, make_source,
                                     shape_frame, to_bgr)
-
-
-def quadrants(w=160, h=120):
-    """Test pattern: red top-left, green top-right, blue bottom-left, white bottom-right (BGR)."""
-    img = np.zeros((h, w, 3), np.uint8)
-    img[:h // 2, :w // 2] = (0, 0, 255)
-    img[:h // 2, w // 2:] = (0, 255, 0)
-    img[h // 2:, :w // 2] = (255, 0, 0)
-    img[h // 2:, w // 2:] = (255, 255, 255)
-    return img
+from morbot_common.testing import quadrant_pattern
 
 
 def run_loop(loop, seconds):
@@ -76,16 +67,16 @@ def test_garbage_frames_are_refused(garbage):
 def test_grey_and_bgra_frames_become_bgr():
     grey = np.full((3, 4), 77, np.uint8)
     assert to_bgr(grey).shape == (3, 4, 3) and int(to_bgr(grey)[1, 1, 2]) == 77
-    bgra = np.dstack([quadrants(8, 6), np.zeros((6, 8), np.uint8)])
-    assert np.array_equal(to_bgr(bgra), quadrants(8, 6))
+    bgra = np.dstack([quadrant_pattern(8, 6), np.zeros((6, 8), np.uint8)])
+    assert np.array_equal(to_bgr(bgra), quadrant_pattern(8, 6))
 
 
 def test_shape_frame_resizes_to_the_requested_size_keeping_the_picture():
-    out = shape_frame(quadrants(160, 120), 320, 240)
+    out = shape_frame(quadrant_pattern(160, 120), 320, 240)
     assert out.shape == (240, 320, 3)
     assert tuple(out[60, 80]) == (0, 0, 255) and tuple(out[60, 240]) == (0, 255, 0)
     assert tuple(out[180, 80]) == (255, 0, 0) and tuple(out[180, 240]) == (255, 255, 255)
-    assert shape_frame(quadrants(160, 120), 0, 0).shape == (120, 160, 3)  # 0 = source size
+    assert shape_frame(quadrant_pattern(160, 120), 0, 0).shape == (120, 160, 3)  # 0 = source size
 
 
 def test_backoff_doubles_up_to_its_cap_and_resets():
@@ -115,7 +106,7 @@ def test_missing_webcam_error_names_the_device():
 
 def test_image_file_is_repeated_at_the_frame_rate_and_resized(tmp_path):
     path = str(tmp_path / "pattern.png")
-    cv2.imwrite(path, quadrants(160, 120))
+    cv2.imwrite(path, quadrant_pattern(160, 120))
     frames, logs = [], []
     source, _ = make_source("file", path=path)
     assert isinstance(source, ImageFileSource)
@@ -164,7 +155,7 @@ def test_missing_file_logs_one_error_retries_with_backoff_then_streams_when_it_a
     errors = [txt for lvl, txt in logs if lvl == "error"]
     assert len(errors) == 1 and path in errors[0]
     assert frames == []
-    cv2.imwrite(path, quadrants(160, 120))
+    cv2.imwrite(path, quadrant_pattern(160, 120))
     time.sleep(0.8)
     loop.stop_event.set()
     thread.join(5.0)

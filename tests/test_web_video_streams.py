@@ -7,16 +7,8 @@ import numpy as np
 import pytest
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.testing import quadrant_pattern
 from web_video_server.streams import BadRequest, StreamHub, StreamOptions, render_jpeg
-
-
-def quadrants(w=160, h=120):
-    img = np.zeros((h, w, 3), np.uint8)
-    img[:h // 2, :w // 2] = (0, 0, 255)
-    img[:h // 2, w // 2:] = (0, 255, 0)
-    img[h // 2:, :w // 2] = (255, 0, 0)
-    img[h // 2:, w // 2:] = (255, 255, 255)
-    return img
 
 
 class LocalTopics:
@@ -68,7 +60,7 @@ def test_unusable_query_values_are_bad_requests(query):
 
 
 def test_render_resizes_rotates_and_sets_quality():
-    img = quadrants(160, 120)
+    img = quadrant_pattern(160, 120)
     out = decode(render_jpeg(img, options()))
     assert out.shape == (120, 160, 3)
     assert np.abs(out.astype(int) - img).mean() < 3.0
@@ -118,11 +110,11 @@ def test_nothing_is_encoded_while_nobody_watches_and_the_topic_is_dropped_after_
     bus = LocalTopics()
     hub = StreamHub(bus.subscribe, bus.unsubscribe, linger_s=0.3)
     stream = hub.acquire("/cam", options())
-    bus.publish("/cam", array_to_image(quadrants()))
+    bus.publish("/cam", array_to_image(quadrant_pattern()))
     assert wait_until(lambda: hub.encodes == 1)
     hub.release(stream)
     for _ in range(5):
-        bus.publish("/cam", array_to_image(quadrants()))
+        bus.publish("/cam", array_to_image(quadrant_pattern()))
     time.sleep(0.1)
     assert hub.encodes == 1 and hub.received == 6
     assert bus.unsubscribe_calls == []  # still lingering: a snapshot poll would not resubscribe
@@ -150,7 +142,7 @@ def test_a_client_waiting_before_the_topic_exists_gets_the_first_frame():
     time.sleep(0.3)
     assert "frame" not in got
     t_publish = time.monotonic()
-    bus.publish("/late", array_to_image(quadrants()))
+    bus.publish("/late", array_to_image(quadrant_pattern()))
     thread.join(5.0)
     assert got["frame"][0] is not None and got["t"] - t_publish < 0.5
     hub.close()
@@ -172,7 +164,7 @@ def test_mono8_and_rgb8_topics_stream_and_unknown_encodings_are_reported_not_fat
     bus.publish("/mask", bad)
     assert wait_until(lambda: len(logs) == 1)
     assert logs[0][0] == "warn" and "yuv422" in logs[0][1]
-    rgb = array_to_image(quadrants()[:, :, ::-1].copy(), encoding="rgb8")
+    rgb = array_to_image(quadrant_pattern()[:, :, ::-1].copy(), encoding="rgb8")
     bus.publish("/mask", rgb)
     assert wait_until(lambda: stream.seq == 2)
     out = decode(stream.wait_newer(1, 0.1)[0])

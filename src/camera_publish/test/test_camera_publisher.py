@@ -27,16 +27,9 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import Int32MultiArray
 
 from morbot_common.image_codec import array_to_image, image_to_bgr
+from morbot_common.testing import artifacts_dir
 
 PKG = "camera_publish"
-
-
-def artifacts_dir():
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(root, "camera_publish")
-    os.makedirs(path, exist_ok=True)
-    return path
 
 
 class Collector:
@@ -72,7 +65,7 @@ class Node:
     """A camera_publisher started with rosrun in its own process group; log to a file."""
 
     def __init__(self, name, params, remaps=()):
-        self.log_path = os.path.join(artifacts_dir(), "%s.log" % name)
+        self.log_path = os.path.join(artifacts_dir("camera_publish"), "%s.log" % name)
         args = ["rosrun", PKG, "camera_publisher.py", "__name:=%s" % name]
         args += ["_%s:=%s" % (k, v) for k, v in params.items()]
         args += ["%s:=%s" % r for r in remaps]

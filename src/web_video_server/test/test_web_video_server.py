@@ -30,27 +30,10 @@ import rostest
 from sensor_msgs.msg import Image
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.testing import artifacts_dir, quadrant_pattern
 
 PKG = "web_video_server"
 W, H = 320, 240
-
-
-def pattern(w=W, h=H):
-    """Red top-left, green top-right, blue bottom-left, white bottom-right (BGR)."""
-    img = np.zeros((h, w, 3), np.uint8)
-    img[:h // 2, :w // 2] = (0, 0, 255)
-    img[:h // 2, w // 2:] = (0, 255, 0)
-    img[h // 2:, :w // 2] = (255, 0, 0)
-    img[h // 2:, w // 2:] = (255, 255, 255)
-    return img
-
-
-def artifacts_dir():
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(root, "web_video_server")
-    os.makedirs(path, exist_ok=True)
-    return path
 
 
 def decode(jpeg):
@@ -95,7 +78,7 @@ class TestWebVideoServer(unittest.TestCase):
             time.sleep(0.1)
         cls.port = rospy.get_param("/web_video_server/bound_port")
         cls.base = "http://127.0.0.1:%d" % cls.port
-        cls.pattern_pub = Publisher("/wvs_test/pattern", pattern(), 15.0)
+        cls.pattern_pub = Publisher("/wvs_test/pattern", quadrant_pattern(W, H), 15.0)
         mask = np.zeros((H, W), np.uint8)
         mask[:, W // 2:] = 255
         cls.mask_pub = Publisher("/wvs_test/mask", mask, 5.0)
@@ -154,7 +137,7 @@ class TestWebVideoServer(unittest.TestCase):
         chromium = shutil.which("chromium") or "/usr/bin/chromium"
         self.assertTrue(os.path.exists(chromium), "Debian chromium is in tools/apt-packages.txt")
         profile = tempfile.mkdtemp(prefix="wvs_chromium_")
-        shot = os.path.join(artifacts_dir(), "stream_viewer.png")
+        shot = os.path.join(artifacts_dir("web_video_server"), "stream_viewer.png")
         if os.path.exists(shot):
             os.remove(shot)
         cmd = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
@@ -218,7 +201,7 @@ class TestWebVideoServer(unittest.TestCase):
         reader.start()
         time.sleep(2.0)  # the browser waits on a topic nobody publishes yet
         self.assertNotIn("t", got)
-        pub = Publisher(topic, pattern(), 20.0)
+        pub = Publisher(topic, quadrant_pattern(W, H), 20.0)
         try:
             reader.join(10.0)
             self.assertIn("t", got, "no frame reached the early client")

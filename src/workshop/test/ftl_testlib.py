@@ -2,13 +2,14 @@
 /cmd_vel and /detections/info, and the geometry the checks use."""
 import json
 import math
-import os
 import threading
 
 import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 from vision_msgs.msg import Detection2DArray
+
+from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the ftl test nodes)
 
 # The person in sim_bot's `cameraman` billboard stands left of the photo's centre: in the photo
 # (512 px wide) the hand-labelled person box spans x = 0..330 px (tests/test_detectnet.py), so the
@@ -17,14 +18,6 @@ from vision_msgs.msg import Detection2DArray
 # measured to that point.
 CAMERAMAN_BODY_OFFSET_WIDTHS = (256.0 - 165.0) / 512.0
 CAMERAMAN_BILLBOARD_WIDTH_M = 1.6   # square photo, 1.6 m tall in the room_person worlds
-
-
-def artifacts_dir(name):
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(root, name)
-    os.makedirs(path, exist_ok=True)
-    return path
 
 
 def wrap_deg(angle_deg):

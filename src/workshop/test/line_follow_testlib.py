@@ -1,7 +1,6 @@
 """Helpers of the line scenario rostests: ground-truth recording, lap progress, artefacts."""
 import json
 import math
-import os
 import threading
 
 import numpy as np
@@ -9,13 +8,7 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
-
-def artifacts_dir(sub="line_follow"):
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(os.path.abspath(root), sub)
-    os.makedirs(path, exist_ok=True)
-    return path
+from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the line_follow test nodes)
 
 
 class GroundTruth:

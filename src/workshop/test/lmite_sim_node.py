@@ -27,6 +27,7 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from morbot_common.testing import artifacts_dir
 from posenet.msg import Pose2DArray
 
 FACE = ("nose", "left_eye", "right_eye")
@@ -36,14 +37,6 @@ SETTLE_S = 3.0
 TOLERANCE_PX = 20.0
 STEP_LEFT_Y_M = 0.2
 STEP_RIGHT_Y_M = -0.2
-
-
-def artifacts_dir():
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(root, "lmite")
-    os.makedirs(path, exist_ok=True)
-    return path
 
 
 def face_x(msg):
@@ -179,7 +172,7 @@ class LmiteSimTest(unittest.TestCase):
     def write_artifacts(self, figures):
         reference = figures.get("reference_x_px", 0.0)
         rospy.loginfo("LMITE figures: %s", json.dumps(figures, sort_keys=True))
-        out = artifacts_dir()
+        out = artifacts_dir("lmite")
         with open(os.path.join(out, "lmite_summary.json"), "w") as f:
             json.dump(figures, f, indent=2, sort_keys=True)
         with self.lock:

@@ -17,19 +17,12 @@ import rostest
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
+from morbot_common.testing import artifacts_dir
 from sim_bot.world import load_world
 
 STILL_MPS = 0.01         # |v| below this counts as stopped
 MOVING_MPS = 0.03        # |v| above this counts as moving
 STOP_MIN_S = 0.5         # a stop lasts at least this long to count
-
-
-def artifacts_dir(name):
-    root = os.environ.get("TEST_ARTIFACTS_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "artifacts")
-    path = os.path.join(root, name)
-    os.makedirs(path, exist_ok=True)
-    return path
 
 
 class LavaMargin:
