@@ -16,6 +16,7 @@ import pytest
 
 from jetbot_control_node import rosmaster_protocol as rp
 from jetbot_control_node.drivers import STOP, Command, MotorSides, RosmasterDriver, SerialLRDriver
+from morbot_common.testing import terminate_group
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FAKE_BOARD = os.path.join(ROOT, "src", "jetbot_control_node", "test", "fake_rosmaster_board.py")
@@ -54,13 +55,7 @@ class Board(object):
         self.proc.send_signal(sig)
 
     def close(self):
-        if self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGTERM)
-            try:
-                self.proc.wait(5)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait()
+        terminate_group(self.proc, wait_s=5.0)
 
 
 @pytest.fixture

@@ -20,6 +20,7 @@ from std_msgs.msg import ColorRGBA, Float32, UInt16
 from controller_test_helpers import (CmdVelPublisher, RosoutWatcher, node_pid, twist, wait_for,
                                      wait_for_node)
 from jetbot_control_node import rosmaster_protocol as rp
+from morbot_common.testing import terminate_group
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
@@ -54,13 +55,7 @@ class Board(object):
         return None
 
     def close(self):
-        if self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGTERM)
-            try:
-                self.proc.wait(5)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait()
+        terminate_group(self.proc, wait_s=5.0)
 
 
 class RosmasterControllerTest(unittest.TestCase):

@@ -2,8 +2,11 @@
 
 artifacts_dir(name): where a test writes figures, plots and logs for a human to read.
 quadrant_pattern(w, h): a BGR test image whose orientation and colour order can be checked.
+terminate_group(proc): stop a helper process started with start_new_session=True.
 """
 import os
+import signal
+import subprocess
 
 import numpy as np
 
@@ -30,3 +33,15 @@ def quadrant_pattern(w=160, h=120):
     img[h // 2:, :w // 2] = (255, 0, 0)
     img[h // 2:, w // 2:] = (255, 255, 255)
     return img
+
+
+def terminate_group(proc, wait_s=5.0):
+    """SIGTERM to proc's process group, SIGKILL if proc is still there after wait_s seconds;
+    nothing when proc has already exited. proc must lead its own group (start_new_session)."""
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(wait_s)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
