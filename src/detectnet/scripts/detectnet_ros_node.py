@@ -20,7 +20,7 @@ from detectnet.labels import ClassLabels
 from detectnet.messages import detections_to_msg
 from detectnet.overlay import draw_detections, parse_overlay_flags
 from morbot_common.image_codec import array_to_image
-from morbot_common.image_node import CameraFrames
+from morbot_common.image_node import CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
 
@@ -93,14 +93,7 @@ class DetectNetNode:
 
 
 def main():
-    rospy.init_node("detectnet")
-    try:
-        node = DetectNetNode()
-    except SystemExit as exc:
-        return int(exc.code or 1)
-    rospy.on_shutdown(node.camera.shutdown)
-    rospy.spin()
-    return 0
+    return run_node("detectnet", DetectNetNode)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ import rospy
 from sensor_msgs.msg import Image
 
 from morbot_common.image_codec import array_to_image
-from morbot_common.image_node import CameraFrames
+from morbot_common.image_node import CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
 from posenet.estimator import DEFAULT_MODEL, MODEL_ALIASES, PoseEstimator
@@ -86,14 +86,7 @@ class PoseNetNode:
 
 
 def main():
-    rospy.init_node("posenet_node")
-    try:
-        node = PoseNetNode()
-    except SystemExit as exc:
-        return int(exc.code or 1)
-    rospy.on_shutdown(node.camera.shutdown)
-    rospy.spin()
-    return 0
+    return run_node("posenet_node", PoseNetNode)
 
 
 if __name__ == "__main__":

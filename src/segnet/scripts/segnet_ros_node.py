@@ -20,7 +20,7 @@ from geometry_msgs.msg import Point32
 from sensor_msgs.msg import Image, PointCloud
 
 from morbot_common.image_codec import array_to_image
-from morbot_common.image_node import LOG_PERIOD_S, CameraFrames
+from morbot_common.image_node import LOG_PERIOD_S, CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
 from segnet.appearance import AppearanceConfig, AppearanceFloorSegmenter
@@ -145,14 +145,7 @@ class SegNetNode:
 
 
 def main():
-    rospy.init_node("segnet_node")
-    try:
-        node = SegNetNode()
-    except SystemExit as exc:
-        return int(exc.code or 1)
-    rospy.on_shutdown(node.camera.shutdown)
-    rospy.spin()
-    return 0
+    return run_node("segnet_node", SegNetNode)
 
 
 if __name__ == "__main__":

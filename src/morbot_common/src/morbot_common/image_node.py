@@ -8,7 +8,7 @@ frame turns into:
     ...
     def on_frame(self, msg, bgr):      # worker thread; bgr: HxWx3 uint8 numpy array
     def on_bad_frame(self, msg):       # the frame could not be decoded (already logged)
-    rospy.on_shutdown(self.camera.shutdown)
+    sys.exit(run_node("detectnet", DetectNetNode))   # init, build, spin, shut down
 
 Frames arriving while the worker is busy are dropped (newest only, see frame_worker). Every
 STATS_PERIOD_S it logs "<name>: F frames/s, M ms per frame, D dropped so far".
@@ -84,3 +84,18 @@ class CameraFrames:
         """Stop receiving, then stop the worker (waits for the frame in progress, ≤ 2 s)."""
         self.sub.unregister()
         self.worker.stop()
+
+
+def run_node(node_name, make_node):
+    """rospy.init_node(node_name), node = make_node(), spin; node.camera stops at shutdown.
+
+    make_node raises SystemExit (after a logfatal) when the node cannot start, e.g. an
+    unreadable model: that exit code is returned. Returns 0 after a normal shutdown."""
+    rospy.init_node(node_name)
+    try:
+        node = make_node()
+    except SystemExit as exc:
+        return int(exc.code or 1)
+    rospy.on_shutdown(node.camera.shutdown)
+    rospy.spin()
+    return 0
