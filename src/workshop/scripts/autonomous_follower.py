@@ -85,21 +85,9 @@ class AutonomousFollowerNode(object):
         rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1)
         rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1)
 
-        self.mqtt = MqttLink(
-            host=get_param("~mqtt_host", "127.0.0.1", str),
-            port=get_param("~mqtt_port", 1883, int, 1, 65535),
-            topic=get_param("~mqtt_topic", protocol.DEFAULT_TOPIC, str),
-            client_id=get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),
-            subscribe=True, on_message=self._on_mqtt, on_status=self._on_mqtt_status,
-            username=get_param("~mqtt_username", "", str),
-            password=get_param("~mqtt_password", "", str),
-            tls_ca_file=get_param("~mqtt_tls_ca_file", "", str),
-            tls_cert_file=get_param("~mqtt_tls_cert_file", "", str),
-            tls_key_file=get_param("~mqtt_tls_key_file", "", str),
-            tls_insecure=get_param("~mqtt_tls_insecure", False, bool),
-            qos=get_param("~mqtt_qos", 1, int, 0, 2),
-            reconnect_min_s=get_param("~mqtt_reconnect_min_s", 0.5, float, 0.1),
-            reconnect_max_s=get_param("~mqtt_reconnect_max_s", 2.0, float, 0.1))
+        self.mqtt = MqttLink.from_params(
+            get_param, get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),
+            on_message=self._on_mqtt, on_status=self._on_mqtt_status)
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
         self._publish(self.core.step(time.monotonic()))

@@ -64,21 +64,8 @@ class FollowMeVisionNode(object):
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
-        self.mqtt = MqttLink(
-            host=get_param("~mqtt_host", "127.0.0.1", str),
-            port=get_param("~mqtt_port", 1883, int, 1, 65535),
-            topic=get_param("~mqtt_topic", protocol.DEFAULT_TOPIC, str),
-            client_id=self.client_id, subscribe=True, on_message=self._on_mqtt,
-            on_status=lambda text: rospy.loginfo(text),
-            username=get_param("~mqtt_username", "", str),
-            password=get_param("~mqtt_password", "", str),
-            tls_ca_file=get_param("~mqtt_tls_ca_file", "", str),
-            tls_cert_file=get_param("~mqtt_tls_cert_file", "", str),
-            tls_key_file=get_param("~mqtt_tls_key_file", "", str),
-            tls_insecure=get_param("~mqtt_tls_insecure", False, bool),
-            qos=get_param("~mqtt_qos", 1, int, 0, 2),
-            reconnect_min_s=get_param("~mqtt_reconnect_min_s", 0.5, float, 0.1),
-            reconnect_max_s=get_param("~mqtt_reconnect_max_s", 2.0, float, 0.1))
+        self.mqtt = MqttLink.from_params(get_param, self.client_id, on_message=self._on_mqtt,
+                                         on_status=lambda text: rospy.loginfo(text))
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
         rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,

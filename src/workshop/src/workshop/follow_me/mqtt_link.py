@@ -11,10 +11,34 @@ import threading
 
 import paho.mqtt.client as mqtt
 
+from . import protocol
+
 
 class MqttLink(object):
     """on_message(payload_bytes) is called on paho's thread for each message on `topic`
     (only when subscribe=True). on_status(text) gets connection changes for logging."""
+
+    @classmethod
+    def from_params(cls, get_param, client_id, on_message=None, on_status=None):
+        """Builds the link from the nodes' shared ~mqtt_* parameters.
+
+        get_param(name, default, kind, minimum=None, maximum=None) is the parameter reader
+        (morbot_common.ros_params.get_param in the nodes), so this module stays ROS-free.
+        """
+        return cls(
+            host=get_param("~mqtt_host", "127.0.0.1", str),
+            port=get_param("~mqtt_port", 1883, int, 1, 65535),
+            topic=get_param("~mqtt_topic", protocol.DEFAULT_TOPIC, str),
+            client_id=client_id, subscribe=True, on_message=on_message, on_status=on_status,
+            username=get_param("~mqtt_username", "", str),
+            password=get_param("~mqtt_password", "", str),
+            tls_ca_file=get_param("~mqtt_tls_ca_file", "", str),
+            tls_cert_file=get_param("~mqtt_tls_cert_file", "", str),
+            tls_key_file=get_param("~mqtt_tls_key_file", "", str),
+            tls_insecure=get_param("~mqtt_tls_insecure", False, bool),
+            qos=get_param("~mqtt_qos", 1, int, 0, 2),
+            reconnect_min_s=get_param("~mqtt_reconnect_min_s", 0.5, float, 0.1),
+            reconnect_max_s=get_param("~mqtt_reconnect_max_s", 2.0, float, 0.1))
 
     def __init__(self, host="127.0.0.1", port=1883, topic="robot/control", client_id="",
                  subscribe=True, on_message=None, on_status=None, username="", password="",
