@@ -92,8 +92,11 @@ def bench_node_cpu(world_name, seconds):
         while node is None and time.time() < end:
             # Only our own roslaunch's child: other sim_bot nodes may run on this machine.
             for p in psutil.Process(procs[-1].pid).children(recursive=True):
-                if "sim_bot.py" in " ".join(p.cmdline()):
-                    node = p
+                try:
+                    if "sim_bot.py" in " ".join(p.cmdline()):
+                        node = p
+                except psutil.Error:  # a child that exited (or became a zombie) meanwhile
+                    continue
             time.sleep(0.3)
         while not stamps and time.time() < end:
             time.sleep(0.1)
