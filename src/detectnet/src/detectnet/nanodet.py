@@ -11,6 +11,7 @@ This module turns those into boxes in input-image pixels with per-class NMS.
 Exports with one tensor per level ([1, N, C + 4(R+1)]) or one tensor for all levels
 ([1, ΣN, C + 4(R+1)]) are recognised too, so a user's own NanoDet ONNX/TorchScript file works.
 """
+import functools
 import math
 
 import numpy as np
@@ -52,11 +53,14 @@ def preprocess(image_bgr, input_size_px=416):
     return blob, (scale, pad_x, pad_y)
 
 
+@functools.lru_cache(maxsize=16)
 def cell_centres(input_size_px, stride):
     """(N, 2) x, y centres in input pixels of the cells of one level, row-major."""
     cells = int(math.ceil(input_size_px / float(stride)))
     ys, xs = np.mgrid[0:cells, 0:cells]
-    return np.stack([(xs.ravel() + 0.5) * stride, (ys.ravel() + 0.5) * stride], axis=1).astype(np.float32)
+    centres = np.stack([(xs.ravel() + 0.5) * stride, (ys.ravel() + 0.5) * stride], axis=1).astype(np.float32)
+    centres.flags.writeable = False  # cached and shared between calls
+    return centres
 
 
 def distribution_to_distance(logits, reg_max):
@@ -123,10 +127,15 @@ def decode(outputs, letterbox_info, image_size, score_threshold, num_classes=80,
     levels = split_outputs(outputs, num_classes, input_size_px, strides)
     all_boxes, all_scores, all_classes = [], [], []
     for stride, cls, box in levels:
-        cells, classes = np.nonzero(cls >= score_threshold)
-        if cells.size == 0:
+        # Most cells score below the threshold in every class: find the few candidate cells
+        # with one row-wise max first, then the (cell, class) pairs among them only.
+        candidates = np.flatnonzero(cls.max(axis=1) >= score_threshold)
+        if candidates.size == 0:
             continue
-        scores = cls[cells, classes]
+        candidate_scores = cls[candidates]
+        rows, classes = np.nonzero(candidate_scores >= score_threshold)
+        cells = candidates[rows]
+        scores = candidate_scores[rows, classes]
         reg_max = box.shape[1] // 4 - 1
         centres = cell_centres(input_size_px, stride)[cells]
         dist = distribution_to_distance(box[cells], reg_max) * stride
