@@ -107,7 +107,7 @@ def bench_node(seconds, bare_s):
             ages.append(rospy.get_rostime().to_sec() - msg.header.stamp.to_sec())
             people[0] += any(d.results and d.results[0].id == 1 for d in msg.detections)
 
-        rospy.Subscriber("/detections/info", Detection2DArray, on_info, queue_size=100)
+        rospy.Subscriber("/detections/info", Detection2DArray, on_info, queue_size=100, tcp_nodelay=True)
         frames = [array_to_image(grace_hopper_frame(x)) for x in (120, 170, 220)]
         deadline = time.time() + 60
         while pub.get_num_connections() == 0 and time.time() < deadline:

@@ -96,8 +96,8 @@ def run_chain(seconds):
                 cmds.append((rospy.get_rostime().to_sec(), msg.linear.x, msg.angular.z))
 
         rospy.init_node("bench_ftl_latency", anonymous=True, disable_signals=True)
-        rospy.Subscriber("/detections/info", Detection2DArray, on_dets, queue_size=100)
-        rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100)
+        rospy.Subscriber("/detections/info", Detection2DArray, on_dets, queue_size=100, tcp_nodelay=True)
+        rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100, tcp_nodelay=True)
         img_pub = rospy.Publisher("/camera/image_raw", Image, queue_size=1)
         size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)
         size_pub.publish(Int32MultiArray(data=[W, H]))

@@ -104,7 +104,7 @@ def bench_latency(seconds):
             if 0 <= idx < len(positions) and idx in stamps:
                 latencies.append(now - stamps.pop(idx))
 
-        rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100)
+        rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100, tcp_nodelay=True)
         frames = []
         for x in positions:
             img = np.full((H, W, 3), (150, 160, 165), np.uint8)

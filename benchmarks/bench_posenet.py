@@ -139,7 +139,7 @@ def bench_node(seconds):
             if "nose" in msg.keypoint_names:
                 with_face[0] += 1
 
-        rospy.Subscriber("/pose_estimations/info", Pose2DArray, on_info, queue_size=100)
+        rospy.Subscriber("/pose_estimations/info", Pose2DArray, on_info, queue_size=100, tcp_nodelay=True)
         frames = [array_to_image(camera_frame(x)) for x in (100, 140, 180)]
         deadline = time.time() + 60
         while pub.get_num_connections() == 0 and time.time() < deadline:

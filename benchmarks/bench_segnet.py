@@ -106,7 +106,7 @@ def bench_node(seconds):
             with lock:
                 received["overlays"] += 1
 
-        rospy.Subscriber("/segnet_estimations/positions", PointCloud, on_cloud, queue_size=100)
+        rospy.Subscriber("/segnet_estimations/positions", PointCloud, on_cloud, queue_size=100, tcp_nodelay=True)
         frames = [array_to_image(f) for f in test_frames()]
         deadline = time.time() + 30
         while pub.get_num_connections() == 0 and time.time() < deadline:
@@ -139,7 +139,7 @@ def bench_node(seconds):
 
         fps_plain = run_phase("(positions only)")
         sub = rospy.Subscriber("/segnet_estimations/overlay", Image, on_overlay, queue_size=2,
-                               buff_size=2 ** 24)
+                               buff_size=2 ** 24, tcp_nodelay=True)
         time.sleep(1.0)
         fps_overlay = run_phase("(overlay subscribed)")
         sub.unregister()

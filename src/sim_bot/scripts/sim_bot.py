@@ -140,7 +140,7 @@ class SimBotNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self._publish_static_tf()
         cmd_topic = get_param("~cmd_vel_topic", "/cmd_vel", str)
-        rospy.Subscriber(cmd_topic, Twist, self._on_cmd, queue_size=5)
+        rospy.Subscriber(cmd_topic, Twist, self._on_cmd, queue_size=5, tcp_nodelay=True)
         rospy.Service("~reset", Empty, self._on_reset)
         rospy.Service("~start_motion", Trigger, self._on_start_motion)
         rospy.Service("~gesture", Trigger, self._on_gesture)

@@ -81,9 +81,9 @@ class AutonomousFollowerNode(object):
         self._last_status_key = None
         self._last_status_time_s = 0.0
         self.battery_throttle = LogThrottle(60.0)
-        rospy.Subscriber(get_param("~scan_topic", "/scan", str), LaserScan, self._on_scan, queue_size=1)
-        rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1)
-        rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1)
+        rospy.Subscriber(get_param("~scan_topic", "/scan", str), LaserScan, self._on_scan, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
 
         self.mqtt = MqttLink.from_params(
             get_param, get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),

@@ -44,7 +44,7 @@ class CameraFrames:
         self.worker = NewestOnlyWorker(self._process, name=name, on_error=self.on_error)
         self._stats_last = (rospy.get_time(), 0, 0.0)  # (time s, frames processed, busy s)
         self.sub = rospy.Subscriber(topic, Image, self.worker.submit, queue_size=1,
-                                    buff_size=IMAGE_BUFF_SIZE_BYTES)
+                                    buff_size=IMAGE_BUFF_SIZE_BYTES, tcp_nodelay=True)
 
     def _process(self, msg):
         """Worker thread: decode, hand over, log the rate now and then."""

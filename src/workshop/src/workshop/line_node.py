@@ -79,7 +79,7 @@ class LineFollowNode:
         self.overlay_pub = rospy.Publisher(self.settings["overlay_topic"], Image, queue_size=1)
         self._worker = NewestOnlyWorker(self._process, name="line_follow", on_error=self._on_error)
         self._sub = rospy.Subscriber(self.settings["image_topic"], Image, self._worker.submit,
-                                     queue_size=1, buff_size=2 ** 24)
+                                     queue_size=1, buff_size=2 ** 24, tcp_nodelay=True)
         self._timer = rospy.Timer(rospy.Duration(0.2), self._watchdog)
         rospy.on_shutdown(self._shutdown)
         rospy.loginfo("%s: following %s line (HSV bands %s), kp=%g damping=%g speed=%g, roi from %.0f%% of"
