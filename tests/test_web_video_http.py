@@ -15,10 +15,11 @@ import pytest
 import rospy
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.testing import quadrant_pattern
 from web_video_server.server import ServerConfig, VideoServerApp
 from web_video_server.streams import StreamHub
 
-from test_web_video_streams import LocalTopics, quadrants
+from test_web_video_streams import LocalTopics
 
 
 @pytest.fixture
@@ -123,7 +124,7 @@ def test_unknown_paths_and_stream_types_are_404_and_bad_values_400(server):
 
 def test_snapshot_is_one_jpeg_of_the_source_or_requested_size(server):
     stop = threading.Event()
-    pub = threading.Thread(target=publish_every, args=(server, "/cam", lambda i: quadrants(160, 120), 0.05, stop))
+    pub = threading.Thread(target=publish_every, args=(server, "/cam", lambda i: quadrant_pattern(160, 120), 0.05, stop))
     get(server, "/snapshot?topic=/nobody")  # (503 after 0.5 s; see below)
     pub.start()
     try:

@@ -131,9 +131,15 @@ class FaceControlBadInputTest(unittest.TestCase):
         time.sleep(1.8)
         late = [z for tt, z, _ in self.cmds if tt > t_silent + 1.3]
         self.assertTrue(late and all(z == 0.0 for z in late), late)
-        # And it comes back to life with the same reference.
-        out = self.send(lambda: pose_msg(face(370.0), stamp=False), 0.4)
-        self.assertTrue(out and all(abs(z + 0.0625) < 1e-9 for z in out), out)
+        # And it comes back to life with the same reference. The stale-input watchdog (every
+        # 0.2 s) may still send one zero in the few ms before the first new pose arrives: that
+        # zero is allowed only as the very first answer and only within 0.1 s of the publish.
+        t_back = time.time()
+        self.send(lambda: pose_msg(face(370.0), stamp=False), 0.4)
+        back = [(tt - t_back, z) for tt, z, _ in self.cmds if tt > t_back]
+        if back and back[0][1] == 0.0 and back[0][0] < 0.1:
+            back = back[1:]
+        self.assertTrue(back and all(abs(z + 0.0625) < 1e-9 for _, z in back), back)
 
 
 if __name__ == "__main__":
