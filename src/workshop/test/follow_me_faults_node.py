@@ -14,7 +14,6 @@ import signal
 import subprocess
 import sys
 import time
-import unittest
 
 import psutil
 
@@ -38,15 +37,7 @@ def figure(name, value, unit, limit=None):
     print("[figure] " + line, flush=True)
 
 
-class FollowMeFaults(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        try:
-            cls._set_up()
-        except BaseException:
-            cls.tearDownClass()  # unittest does not call it when setUpClass fails
-            raise
-
+class FollowMeFaults(lib.CleanupOnFailedSetUp):
     @classmethod
     def _set_up(cls):
         rospy.init_node("follow_me_faults_test")

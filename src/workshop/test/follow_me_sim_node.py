@@ -20,7 +20,6 @@ import signal
 import subprocess
 import sys
 import time
-import unittest
 
 import rospy
 import rostest
@@ -35,15 +34,7 @@ from workshop.follow_me.broker import Mosquitto  # noqa: E402
 WORLD = "room_obstacles_walk"
 
 
-class FollowMeSim(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        try:
-            cls._set_up()
-        except BaseException:
-            cls.tearDownClass()  # unittest does not call it when setUpClass fails
-            raise
-
+class FollowMeSim(lib.CleanupOnFailedSetUp):
     @classmethod
     def _set_up(cls):
         rospy.init_node("follow_me_sim_test")

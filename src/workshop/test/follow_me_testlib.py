@@ -10,6 +10,7 @@ import signal
 import subprocess
 import threading
 import time
+import unittest
 
 import roslib.packages
 import rospy
@@ -21,6 +22,19 @@ from vision_msgs.msg import Detection2D, Detection2DArray, ObjectHypothesisWithP
 
 from workshop.follow_me import protocol
 from workshop.follow_me.mqtt_link import MqttLink
+
+
+class CleanupOnFailedSetUp(unittest.TestCase):
+    """A test case whose class set-up lives in _set_up(); when that fails half way (a broker or
+    node started, the next one not), tearDownClass still runs, which unittest would skip."""
+
+    @classmethod
+    def setUpClass(cls):
+        try:
+            cls._set_up()
+        except BaseException:
+            cls.tearDownClass()
+            raise
 
 
 def artifacts_dir(*parts):
