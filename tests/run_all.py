@@ -67,6 +67,7 @@ def run_pytest(dirs, env, timeout_s, extra_args):
     tail = out.strip().splitlines()[-25:]
     print("\n".join("   " + line for line in tail), flush=True)
     passed = failed = 0
+    names = []
     if os.path.exists(junit):
         suite = ET.parse(junit).getroot()
         suites = [suite] if suite.tag == "testsuite" else list(suite)
@@ -76,12 +77,22 @@ def run_pytest(dirs, env, timeout_s, extra_args):
             skipped = int(s.get("skipped", 0))
             failed += bad
             passed += total - bad - skipped
+            for case in s.iter("testcase"):
+                problem = case.find("failure")
+                if problem is None:
+                    problem = case.find("error")
+                if problem is not None:
+                    first = (problem.get("message") or "").strip().splitlines()[:1]
+                    names.append("pytest %s::%s  %s" % (case.get("classname"), case.get("name"),
+                                                        first[0][:200] if first else ""))
     if timed_out:
         print("   pytest TIMED OUT after %d s" % timeout_s)
         failed += 1
     elif rc not in (0, 5) and failed == 0:
         failed = 1  # pytest itself failed (collection error, crash)
-    return passed, failed
+    if failed and not names:
+        names.append("pytest (rc %s, see artifacts/test_results/pytest.log)" % rc)
+    return passed, failed, names
 
 
 def parse_rostest_summary(out):
@@ -109,9 +120,11 @@ def run_rostest(path, env, timeout_s):
     print("== rostest %-45s %-7s %d passed, %d failed  (%.0f s, log %s)" % (
         "%s/%s" % (pkg, os.path.basename(path)), status, passed, bad, time.time() - start,
         os.path.relpath(log_path, ROOT)), flush=True)
+    names = []
     if bad:
         print("\n".join("   | " + line for line in out.strip().splitlines()[-40:]), flush=True)
-    return passed, bad
+        names.append("rostest %s/%s %s" % (pkg, os.path.basename(path), status))
+    return passed, bad, names
 
 
 def main(argv=None):
@@ -134,22 +147,28 @@ def main(argv=None):
     env["ROS_HOME"] = ros_home
 
     passed = failed = 0
+    failures = []
     if not args.no_pytest:
         dirs = [os.path.abspath(d) for d in (args.pytest_dir or [os.path.join(ROOT, "tests")])]
         extra = ["-k", args.pattern] if args.pattern else []
-        p, f = run_pytest(dirs, env, 3600, extra)
+        p, f, names = run_pytest(dirs, env, 3600, extra)
         passed, failed = passed + p, failed + f
+        failures += names
     if not args.no_rostest:
         files = args.rostest or sorted(glob.glob(os.path.join(ROOT, "src", "*", "test", "*.test")))
         if args.pattern:
             files = [f for f in files if args.pattern in f]
         for path in files:
-            p, f = run_rostest(os.path.abspath(path), env, args.timeout)
+            p, f, names = run_rostest(os.path.abspath(path), env, args.timeout)
             passed, failed = passed + p, failed + f
+            failures += names
 
     if passed + failed == 0:
         print("no test ran: that counts as a failure")
     shutil.rmtree(ros_home, ignore_errors=True)
+    # The failures again at the end, so a log that keeps only its tail still names them.
+    for name in failures:
+        print("FAILED: " + name)
     print("%d passed, %d failed" % (passed, failed))
     return 0 if failed == 0 and passed > 0 else 1
 
