@@ -3,7 +3,12 @@
 
 Run it through `make test` (which sets up the workspace and sources it). It exits non-zero when
 any test fails, errors or times out, and also when no test ran at all. The last line it prints is
-"N passed, N failed". Logs of each rostest go to artifacts/test_results/.
+"N passed, N failed"; the lines just above it name every failed test. Logs of each rostest go to
+artifacts/test_results/.
+
+A test that fails is run once more (these are real-time tests with real processes on a shared,
+noisy machine). If it passes then, it counts as passed but is printed as "FLAKY: ..." and both
+logs are kept; a test that fails twice fails the run. --no-rerun turns this off.
 
 Examples:
     tests/run_all.py                         # everything
@@ -56,14 +61,12 @@ def run_group(cmd, log_path, timeout_s, env):
         return rc, timed_out, log.read()
 
 
-def run_pytest(dirs, env, timeout_s, extra_args):
-    junit = os.path.join(ARTIFACTS, "pytest.xml")
+def _pytest_once(cmd, junit, log_name, timeout_s, env):
+    """One pytest run: (passed, failed, names of the failed tests)."""
     if os.path.exists(junit):
         os.remove(junit)
-    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-           "--junitxml", junit] + extra_args + dirs
-    print("== pytest " + " ".join(os.path.relpath(d, ROOT) for d in dirs), flush=True)
-    rc, timed_out, out = run_group(cmd, os.path.join(ARTIFACTS, "pytest.log"), timeout_s, env)
+    rc, timed_out, out = run_group(cmd + ["--junitxml", junit], os.path.join(ARTIFACTS, log_name),
+                                   timeout_s, env)
     tail = out.strip().splitlines()[-25:]
     print("\n".join("   " + line for line in tail), flush=True)
     passed = failed = 0
@@ -91,8 +94,30 @@ def run_pytest(dirs, env, timeout_s, extra_args):
     elif rc not in (0, 5) and failed == 0:
         failed = 1  # pytest itself failed (collection error, crash)
     if failed and not names:
-        names.append("pytest (rc %s, see artifacts/test_results/pytest.log)" % rc)
-    return passed, failed, names
+        names.append("pytest (rc %s, see artifacts/test_results/%s)" % (rc, log_name))
+    return passed, failed, names, timed_out
+
+
+def run_pytest(dirs, env, timeout_s, extra_args, cache_dir, rerun=True):
+    """Returns (passed, failed, failed names, flaky names).
+
+    Tests that fail are run once more (pytest --last-failed); one that passes then counts as
+    passed but is listed as FLAKY, so a real regression (fails twice) still fails the run."""
+    cmd = [sys.executable, "-m", "pytest", "-q", "-o", "cache_dir=" + cache_dir] + extra_args
+    print("== pytest " + " ".join(os.path.relpath(d, ROOT) for d in dirs), flush=True)
+    passed, failed, names, timed_out = _pytest_once(
+        cmd + dirs, os.path.join(ARTIFACTS, "pytest.xml"), "pytest.log", timeout_s, env)
+    if not (rerun and failed and names and not timed_out and names[0].startswith("pytest ")
+            and "::" in names[0]):
+        return passed, failed, names, []
+    print("== pytest: re-running the %d failed test(s) once" % failed, flush=True)
+    p2, f2, names2, _ = _pytest_once(
+        cmd + ["--last-failed", "--last-failed-no-failures", "none"] + dirs,
+        os.path.join(ARTIFACTS, "pytest-rerun.xml"), "pytest-rerun.log", timeout_s, env)
+    flaky = [n for n in names if n.split("  ")[0] not in {m.split("  ")[0] for m in names2}]
+    if f2 == 0 and p2 == 0:
+        return passed, failed, names, []  # the re-run ran nothing: keep the first verdict
+    return passed + p2, f2, names2, flaky
 
 
 def parse_rostest_summary(out):
@@ -103,10 +128,22 @@ def parse_rostest_summary(out):
     return counts
 
 
-def run_rostest(path, env, timeout_s):
+def run_rostest(path, env, timeout_s, rerun=True):
+    """Returns (passed, failed, failed names, flaky names). A rostest that fails is run once
+    more; when it passes then, it counts as passed and is listed as FLAKY."""
+    passed, bad, names = _rostest_once(path, env, timeout_s, "")
+    if not (bad and rerun):
+        return passed, bad, names, []
+    passed2, bad2, names2 = _rostest_once(path, env, timeout_s, "-rerun")
+    if bad2:
+        return passed2, bad2, names2, []
+    return passed2, 0, [], [names[0] + " (passed when re-run)"]
+
+
+def _rostest_once(path, env, timeout_s, suffix):
     name = os.path.splitext(os.path.basename(path))[0]
     pkg = os.path.basename(os.path.dirname(os.path.dirname(path)))
-    log_path = os.path.join(ARTIFACTS, "rostest-%s-%s.log" % (pkg, name))
+    log_path = os.path.join(ARTIFACTS, "rostest-%s-%s%s.log" % (pkg, name, suffix))
     start = time.time()
     rc, timed_out, out = run_group(["rostest", "--text", path], log_path, timeout_s, env)
     counts = parse_rostest_summary(out)
@@ -118,7 +155,7 @@ def run_rostest(path, env, timeout_s):
     passed = max(tests - bad, 0)
     status = "TIMEOUT" if timed_out else ("ok" if bad == 0 else "FAILED")
     print("== rostest %-45s %-7s %d passed, %d failed  (%.0f s, log %s)" % (
-        "%s/%s" % (pkg, os.path.basename(path)), status, passed, bad, time.time() - start,
+        "%s/%s%s" % (pkg, os.path.basename(path), " (re-run)" if suffix else ""), status, passed, bad, time.time() - start,
         os.path.relpath(log_path, ROOT)), flush=True)
     names = []
     if bad:
@@ -135,6 +172,9 @@ def main(argv=None):
     ap.add_argument("--no-pytest", action="store_true")
     ap.add_argument("--no-rostest", action="store_true")
     ap.add_argument("--timeout", type=float, default=900, help="limit per rostest, seconds")
+    ap.add_argument("--no-rerun", action="store_true",
+                    help="do not re-run failed tests once (by default a test that fails and then "
+                         "passes counts as passed and is listed as FLAKY)")
     args = ap.parse_args(argv)
 
     os.makedirs(ARTIFACTS, exist_ok=True)
@@ -147,26 +187,32 @@ def main(argv=None):
     env["ROS_HOME"] = ros_home
 
     passed = failed = 0
-    failures = []
+    failures, flaky = [], []
     if not args.no_pytest:
         dirs = [os.path.abspath(d) for d in (args.pytest_dir or [os.path.join(ROOT, "tests")])]
         extra = ["-k", args.pattern] if args.pattern else []
-        p, f, names = run_pytest(dirs, env, 3600, extra)
+        p, f, names, shaky = run_pytest(dirs, env, 3600, extra,
+                                        os.path.join(ros_home, "pytest_cache"), not args.no_rerun)
         passed, failed = passed + p, failed + f
         failures += names
+        flaky += shaky
     if not args.no_rostest:
         files = args.rostest or sorted(glob.glob(os.path.join(ROOT, "src", "*", "test", "*.test")))
         if args.pattern:
             files = [f for f in files if args.pattern in f]
         for path in files:
-            p, f, names = run_rostest(os.path.abspath(path), env, args.timeout)
+            p, f, names, shaky = run_rostest(os.path.abspath(path), env, args.timeout,
+                                             not args.no_rerun)
             passed, failed = passed + p, failed + f
             failures += names
+            flaky += shaky
 
     if passed + failed == 0:
         print("no test ran: that counts as a failure")
     shutil.rmtree(ros_home, ignore_errors=True)
     # The failures again at the end, so a log that keeps only its tail still names them.
+    for name in flaky:
+        print("FLAKY (failed, then passed when re-run; logs kept): " + name)
     for name in failures:
         print("FAILED: " + name)
     print("%d passed, %d failed" % (passed, failed))

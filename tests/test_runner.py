@@ -18,6 +18,7 @@ PACKAGE_XML = """<?xml version="1.0"?>
 """
 
 TEST_NODE = """#!/usr/bin/env python3
+import os
 import unittest
 import rospy
 import rostest
@@ -27,6 +28,12 @@ class Fixture(unittest.TestCase):
     def test_counter_value(self):
         msg = rospy.wait_for_message("/counter", Int32, timeout=20)
         self.assertEqual(msg.data, {expected})
+
+    def test_flaky_once(self):
+        marker = {flaky_marker!r}
+        if marker and not os.path.exists(marker):
+            open(marker, "w").close()
+            self.fail("first run fails on purpose")
 
 if __name__ == "__main__":
     rospy.init_node("fixture_test")
@@ -40,12 +47,12 @@ LAUNCH = """<launch>
 """
 
 
-def make_rostest_package(root, expected):
+def make_rostest_package(root, expected, flaky_marker=""):
     pkg = root / "runner_fixture"
     (pkg / "test").mkdir(parents=True)
     (pkg / "package.xml").write_text(PACKAGE_XML)
     node = pkg / "test" / "check_counter.py"
-    node.write_text(TEST_NODE.format(expected=expected))
+    node.write_text(TEST_NODE.format(expected=expected, flaky_marker=flaky_marker))
     node.chmod(0o755)
     (pkg / "test" / "counter.test").write_text(LAUNCH)
     return str(pkg / "test" / "counter.test")
@@ -105,7 +112,47 @@ def test_a_failing_rostest_makes_the_runner_exit_non_zero(tmp_path, expected, sh
     rc, last, out = run_runner(tmp_path, "--no-pytest", "--rostest", launch, package_root=pkg_root)
     if should_pass:
         assert rc == 0, out
-        assert last == "1 passed, 0 failed", out
+        assert last == "2 passed, 0 failed", out
     else:
         assert rc != 0, out
-        assert last == "0 passed, 1 failed", out
+        assert last == "1 passed, 1 failed", out
+        assert "FAILED: rostest runner_fixture/counter.test" in out, out
+        assert "(re-run)" in out, "a failed rostest is run once more"
+
+
+def test_a_rostest_that_fails_once_then_passes_counts_as_passed_and_is_named_flaky(tmp_path):
+    pkg_root = tmp_path / "pkgs"
+    launch = make_rostest_package(pkg_root, 7, flaky_marker=str(tmp_path / "ran_once"))
+    rc, last, out = run_runner(tmp_path, "--no-pytest", "--rostest", launch, package_root=pkg_root)
+    assert rc == 0, out
+    assert last == "2 passed, 0 failed", out
+    assert "FLAKY" in out and "runner_fixture/counter.test" in out, out
+    # --no-rerun: the same first failure fails the run
+    (tmp_path / "ran_once").unlink()
+    rc, last, out = run_runner(tmp_path, "--no-pytest", "--no-rerun", "--rostest", launch,
+                               package_root=pkg_root)
+    assert rc != 0 and last == "1 passed, 1 failed", out
+
+
+def test_a_pytest_that_fails_once_then_passes_is_named_flaky_and_a_real_failure_still_fails(tmp_path):
+    marker = tmp_path / "ran_once"
+    suite = write_pytest_suite(tmp_path, """
+        import os
+
+        def test_steady():
+            assert 2 * 2 == 4
+
+        def test_flaky():
+            if not os.path.exists(%r):
+                open(%r, "w").close()
+                assert False, "first run fails on purpose"
+
+        def test_broken():
+            assert 1 + 1 == 3, "always wrong"
+    """ % (str(marker), str(marker)))
+    rc, last, out = run_runner(tmp_path, "--no-rostest", "--pytest-dir", suite)
+    assert rc != 0, out
+    assert last == "2 passed, 1 failed", out
+    assert "FLAKY" in out and "test_flaky" in out.split("FLAKY", 1)[1].splitlines()[0], out
+    failed = [line for line in out.splitlines() if line.startswith("FAILED: ")]
+    assert len(failed) == 1 and "test_broken" in failed[0] and "always wrong" in failed[0], out
