@@ -62,7 +62,10 @@ def run_group(cmd, log_path, timeout_s, env):
 
 
 def _pytest_once(cmd, junit, log_name, timeout_s, env):
-    """One pytest run: (passed, failed, names of the failed tests)."""
+    """One pytest run: (passed, failed, names of the failed test cases, whether it was whole).
+
+    "Whole" means every failure is a named test case (no time-out, crash or collection error),
+    which is what a --last-failed re-run can retry."""
     if os.path.exists(junit):
         os.remove(junit)
     rc, timed_out, out = run_group(cmd + ["--junitxml", junit], os.path.join(ARTIFACTS, log_name),
@@ -88,6 +91,7 @@ def _pytest_once(cmd, junit, log_name, timeout_s, env):
                     first = (problem.get("message") or "").strip().splitlines()[:1]
                     names.append("pytest %s::%s  %s" % (case.get("classname"), case.get("name"),
                                                         first[0][:200] if first else ""))
+    whole = not timed_out and (failed > 0 or rc in (0, 5))
     if timed_out:
         print("   pytest TIMED OUT after %d s" % timeout_s)
         failed += 1
@@ -95,7 +99,7 @@ def _pytest_once(cmd, junit, log_name, timeout_s, env):
         failed = 1  # pytest itself failed (collection error, crash)
     if failed and not names:
         names.append("pytest (rc %s, see artifacts/test_results/%s)" % (rc, log_name))
-    return passed, failed, names, timed_out
+    return passed, failed, names, whole
 
 
 def run_pytest(dirs, env, timeout_s, extra_args, cache_dir, rerun=True):
@@ -105,10 +109,9 @@ def run_pytest(dirs, env, timeout_s, extra_args, cache_dir, rerun=True):
     passed but is listed as FLAKY, so a real regression (fails twice) still fails the run."""
     cmd = [sys.executable, "-m", "pytest", "-q", "-o", "cache_dir=" + cache_dir] + extra_args
     print("== pytest " + " ".join(os.path.relpath(d, ROOT) for d in dirs), flush=True)
-    passed, failed, names, timed_out = _pytest_once(
+    passed, failed, names, whole = _pytest_once(
         cmd + dirs, os.path.join(ARTIFACTS, "pytest.xml"), "pytest.log", timeout_s, env)
-    if not (rerun and failed and names and not timed_out and names[0].startswith("pytest ")
-            and "::" in names[0]):
+    if not (rerun and failed and whole):
         return passed, failed, names, []
     print("== pytest: re-running the %d failed test(s) once" % failed, flush=True)
     p2, f2, names2, _ = _pytest_once(
@@ -155,8 +158,8 @@ def _rostest_once(path, env, timeout_s, suffix):
     passed = max(tests - bad, 0)
     status = "TIMEOUT" if timed_out else ("ok" if bad == 0 else "FAILED")
     print("== rostest %-45s %-7s %d passed, %d failed  (%.0f s, log %s)" % (
-        "%s/%s%s" % (pkg, os.path.basename(path), " (re-run)" if suffix else ""), status, passed, bad, time.time() - start,
-        os.path.relpath(log_path, ROOT)), flush=True)
+        "%s/%s%s" % (pkg, os.path.basename(path), " (re-run)" if suffix else ""), status, passed,
+        bad, time.time() - start, os.path.relpath(log_path, ROOT)), flush=True)
     names = []
     if bad:
         print("\n".join("   | " + line for line in out.strip().splitlines()[-40:]), flush=True)
