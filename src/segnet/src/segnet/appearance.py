@@ -28,6 +28,8 @@ import cv2
 import numpy as np
 
 from segnet import floor_mask
+from segnet.columns import floor_columns
+from segnet.ground import GroundGeometry
 
 
 class AppearanceConfig:
@@ -58,8 +60,18 @@ class AppearanceConfig:
     min_reference_agreement: 0..1, share of the reference region the model must accept for the
         frame to show floor at all.
     relearn_after_frames: frames of persistent disagreement before a new floor is learned.
-    top_band_frac, max_top_band_floor_frac: the top-band rule (see the module docstring);
-        set max_top_band_floor_frac to 1 for a camera that looks steeply down.
+    top_band_frac, max_top_band_floor_frac: the top-band rule (see the module docstring),
+        used only without the camera's geometry (use_geometry False); set
+        max_top_band_floor_frac to 1 for a camera that looks steeply down.
+    use_geometry: use the camera mount (camera_height_m, camera_tilt_deg, camera_hfov_deg) to
+        cut the floor at the horizon and at the foot of walls, bridge tape and lines across the
+        floor (max_gap_m), and measure the floor on the ground (segnet.columns, segnet.ground).
+    camera_height_m, camera_tilt_deg, camera_hfov_deg: the camera mount (lens height above the
+        floor in m, downward pitch and horizontal field of view in degrees).
+    max_gap_m: bands across the floor shorter than this on the ground (tape) are floor.
+    edge_threshold: Lab distance (8-bit units) that marks the foot of a wall of floor colour.
+    ahead_half_width_m: half-width of the lane straight ahead whose nearest floor boundary is
+        reported as the distance ahead.
     smoothing_alpha: weight of the newest frame in the temporal smoothing (1 = none).
     morph_kernel_px: opening/closing kernel at the working resolution (1 = none).
     min_floor_fraction: a floor region smaller than this share of the image counts as none.
@@ -92,6 +104,13 @@ class AppearanceConfig:
         self.smoothing_alpha = 0.6
         self.morph_kernel_px = 3
         self.min_floor_fraction = 0.002
+        self.use_geometry = True
+        self.camera_height_m = 0.10
+        self.camera_tilt_deg = 20.0
+        self.camera_hfov_deg = 62.0
+        self.max_gap_m = 0.12
+        self.edge_threshold = 10.0
+        self.ahead_half_width_m = 0.1
         for key, value in kwargs.items():
             if not hasattr(self, key):
                 raise TypeError("unknown appearance parameter %r" % key)
@@ -117,6 +136,8 @@ class AppearanceFloorSegmenter:
     def __init__(self, config=None):
         self.cfg = config or AppearanceConfig()
         self._smoother = floor_mask.TemporalSmoother(self.cfg.smoothing_alpha)
+        self.geometry = GroundGeometry(self.cfg.camera_height_m, self.cfg.camera_tilt_deg,
+                                       self.cfg.camera_hfov_deg) if self.cfg.use_geometry else None
         self._shape = (int(self.cfg.lightness_bins), int(self.cfg.chroma_bins),
                        int(self.cfg.chroma_bins), int(self.cfg.texture_bins))
         self._model = None          # normalised histogram (likelihood per bin), flat
@@ -264,19 +285,29 @@ class AppearanceFloorSegmenter:
     def _classify(self, model, threshold, index, full_size, fresh):
         candidate = (model[index] >= threshold).astype(np.uint8)
         score = self._grow(candidate).astype(np.float32)
+        if self.geometry is not None:
+            score = floor_columns(score.astype(np.uint8), self._lab, self.geometry,
+                                  max_gap_m=float(self.cfg.max_gap_m),
+                                  edge_threshold=float(self.cfg.edge_threshold)).astype(np.float32)
         result = floor_mask.finish(
             score, None if fresh else self._smoother, full_size, threshold=0.5,
-            kernel_px=self.cfg.morph_kernel_px, min_floor_fraction=self.cfg.min_floor_fraction)
-        work_h = score.shape[0]
-        band = max(1, int(round(work_h * float(self.cfg.top_band_frac))))
-        top_share = float(result.floor_work[:band].mean())
-        if top_share > float(self.cfg.max_top_band_floor_frac):
-            self._smoother.reset()
-            result.floor_work[:] = 0
-            return floor_mask.FloorResult(
-                result.floor_work, None, "the floor-coloured region reaches the top of the image "
-                "(%.0f%% of the top band): a wall up close, not a floor" % (100 * top_share),
-                full_size)
+            kernel_px=self.cfg.morph_kernel_px, min_floor_fraction=self.cfg.min_floor_fraction,
+            reason_if_empty="no floor region at the bottom of the image" if self.geometry is None
+            else "no floor at the bottom of the image (a wall or an obstacle up close?)")
+        if self.geometry is None:
+            work_h = score.shape[0]
+            band = max(1, int(round(work_h * float(self.cfg.top_band_frac))))
+            top_share = float(result.floor_work[:band].mean())
+            if top_share > float(self.cfg.max_top_band_floor_frac):
+                self._smoother.reset()
+                result.floor_work[:] = 0
+                return floor_mask.FloorResult(
+                    result.floor_work, None, "the floor-coloured region reaches the top of the "
+                    "image (%.0f%% of the top band): a wall up close, not a floor"
+                    % (100 * top_share), full_size)
+        elif result.centroid_px is not None:
+            result.ground = floor_mask.ground_report(result, self.geometry,
+                                                     float(self.cfg.ahead_half_width_m))
         if fresh:
             # seed the smoother with the accepted first frame
             self._smoother.reset()

@@ -103,9 +103,12 @@ class FloorResult:
     floor_fraction: share of the image that is floor (0..1).
     reason: '' when floor was found, else a short text for the log (why there is none).
     full_size: (width, height) of the input image in pixels.
+    ground: GroundReport (distances on the floor in metres) when the camera's geometry is
+        known, else None.
     """
 
-    __slots__ = ("floor_work", "centroid_px", "floor_fraction", "reason", "full_size", "_full")
+    __slots__ = ("floor_work", "centroid_px", "floor_fraction", "reason", "full_size", "_full",
+                 "ground")
 
     def __init__(self, floor_work, centroid_px, reason, full_size):
         self.floor_work = floor_work
@@ -114,6 +117,7 @@ class FloorResult:
         self.reason = reason
         self.full_size = full_size
         self._full = None
+        self.ground = None
 
     def floor_full(self):
         """uint8 0/1 floor mask at the input image's resolution (computed once)."""
@@ -151,6 +155,55 @@ class FloorResult:
                 cv2.putText(out, self.reason[:90], (10, 55), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
                             (0, 0, 255), 1)
         return out
+
+
+class GroundReport:
+    """The floor region measured on the ground (m, from the point on the floor under the lens;
+    x forward, y to the left).
+
+    centroid_m: (forward, left) of the floor centroid's pixel on the ground, or None.
+    ahead_m: distance to the floor's far boundary straight ahead: the median of the boundary
+        points within ahead_half_width_m of the heading (inf when none lies in that lane;
+        None when there is no floor).
+    boundary: list of (u_px, v_px, forward_m, left_m): the floor's far boundary, one point per
+        working-resolution column that has floor (full-image pixel coordinates).
+    """
+
+    __slots__ = ("centroid_m", "ahead_m", "boundary")
+
+    def __init__(self, centroid_m, ahead_m, boundary):
+        self.centroid_m = centroid_m
+        self.ahead_m = ahead_m
+        self.boundary = boundary
+
+
+def ground_report(result, geometry, ahead_half_width_m=0.1):
+    """GroundReport of a FloorResult for a camera of segnet.ground.GroundGeometry."""
+    from segnet.columns import boundary_rows
+
+    w_full, h_full = result.full_size
+    mask = result.floor_work
+    h, w = mask.shape
+    sx, sy = w_full / float(w), h_full / float(h)
+    centroid_m = None
+    if result.centroid_px is not None:
+        f, l = geometry.ground_points([result.centroid_px[0]], [result.centroid_px[1]],
+                                      w_full, h_full)
+        if np.isfinite(f[0]):
+            centroid_m = (float(f[0]), float(l[0]))
+    tops = boundary_rows(mask)
+    cols = np.nonzero(tops < h)[0]
+    if result.centroid_px is None or cols.size == 0:
+        return GroundReport(centroid_m, None, [])
+    us = (cols + 0.5) * sx - 0.5
+    vs = tops[cols] * sy - 0.5           # the top edge of the top floor pixel
+    fwd, left = geometry.ground_points(us, vs, w_full, h_full)
+    fwd = np.where(np.isfinite(fwd), fwd, np.inf)
+    left = np.where(np.isfinite(left), left, 0.0)
+    near = np.abs(left) <= ahead_half_width_m
+    ahead = float(np.median(fwd[near])) if near.any() else float("inf")
+    boundary = [(float(u), float(v), float(a), float(b)) for u, v, a, b in zip(us, vs, fwd, left)]
+    return GroundReport(centroid_m, ahead, boundary)
 
 
 def finish(score_work, smoother, full_size, threshold=0.5, kernel_px=3, min_bottom_px=2,

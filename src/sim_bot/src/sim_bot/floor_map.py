@@ -68,6 +68,29 @@ class FloorMap:
             thickness = max(1, int(round(line.width_m / res)))
             cv2.polylines(self.image, [self.to_pixels(line.points, shift=4)], False,
                           tuple(int(c) for c in line.color_bgr), thickness, cv2.LINE_AA, shift=4)
+        self._light(world, h, w)
+
+    def _light(self, world, h, w):
+        """Multiplies the floor (lines included) by the world's lighting: the gradient, then
+        each shadow / sunlit polygon (edge blurred over soft_m)."""
+        gradient = getattr(world, "light_gradient", None)
+        patches = getattr(world, "light_patches", ())
+        if gradient is None and not patches:
+            return
+        gain = np.ones((h, w), np.float32)
+        if gradient is not None:
+            xs = self.x_min + self.res_m * np.arange(w, dtype=np.float32)
+            ys = self.y_max - self.res_m * np.arange(h, dtype=np.float32)
+            gain *= gradient.gain(xs[None, :], ys[:, None]).astype(np.float32)
+        for patch in patches:
+            mask = np.zeros((h, w), np.float32)
+            cv2.fillPoly(mask, [self.to_pixels(patch.polygon, shift=4)], 1.0, cv2.LINE_AA, shift=4)
+            sigma_px = patch.soft_m / self.res_m / 2.0
+            if sigma_px >= 0.5:
+                mask = cv2.GaussianBlur(mask, (0, 0), sigma_px)
+            gain *= 1.0 + (patch.gain - 1.0) * mask
+        lit = self.image.astype(np.float32) * gain[:, :, None]
+        self.image = np.clip(lit, 0, 255).astype(np.uint8)
 
     def to_pixels(self, points_m, shift=0):
         """World points (N, 2) in m -> raster pixel coordinates as int32, scaled by 2**shift."""

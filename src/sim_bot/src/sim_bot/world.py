@@ -124,6 +124,33 @@ class FloorRegion:
         self.texture_contrast = texture_contrast
 
 
+class LightGradient:
+    """Brightness of the floor changing linearly from gain_from at point a to gain_to at point
+    b (m), constant beyond them (a sunlit side of the room, light falling off)."""
+
+    def __init__(self, a, b, gain_from, gain_to):
+        self.a = np.asarray(a, dtype=float)
+        self.b = np.asarray(b, dtype=float)
+        self.gain_from = float(gain_from)
+        self.gain_to = float(gain_to)
+
+    def gain(self, xs, ys):
+        d = self.b - self.a
+        t = ((np.asarray(xs) - self.a[0]) * d[0] + (np.asarray(ys) - self.a[1]) * d[1]) / float(d @ d)
+        t = np.clip(t, 0.0, 1.0)
+        return self.gain_from + (self.gain_to - self.gain_from) * t
+
+
+class LightPatch:
+    """A polygon (m) of the floor whose brightness is multiplied by gain (< 1: a shadow,
+    > 1: a sunlit patch); soft_m blurs its edge over about that length."""
+
+    def __init__(self, polygon, gain, soft_m):
+        self.polygon = np.asarray(polygon, dtype=float)
+        self.gain = float(gain)
+        self.soft_m = float(soft_m)
+
+
 class Wall:
     """A vertical wall segment from a to b (m), height_m tall."""
 
@@ -283,6 +310,19 @@ class World:
         if not isinstance(spec, dict):
             raise WorldError("%s: a world file must be a mapping" % source)
         self.source = source
+        self._load_header(spec)
+        self._load_floor(spec.get("floor") or {})
+        self._load_lighting(spec.get("lighting") or {})
+        self._load_lines(spec.get("lines") or [])
+        self._load_walls(spec.get("walls") or [])
+        self._load_boxes(spec.get("boxes") or [])
+        self._load_targets(spec.get("targets") or [])
+        self._index_segments()
+
+    # --- loading, one section of the world file per step ----------------------------------
+    def _load_header(self, spec):
+        """name, description, robot model, start pose, camera mount, bounds, sky colour."""
+        source = self.source
         self.name = str(spec.get("name", os.path.splitext(os.path.basename(source))[0]))
         self.description = str(spec.get("description", ""))
         self.robot = str(spec.get("robot", "jetbot"))
@@ -300,7 +340,9 @@ class World:
         self.bounds = tuple(float(b) for b in bounds)
         self.sky_bgr = _bgr(spec.get("sky_color"), DEFAULT_SKY_BGR, "sky_color")
 
-        floor = spec.get("floor") or {}
+    def _load_floor(self, floor):
+        """The floor outside every region (floor or lava), its texture, and the regions."""
+        source = self.source
         self.floor_kind = str(floor.get("kind", "floor"))     # what lies outside all regions
         if self.floor_kind not in ("floor", "lava"):
             raise WorldError("%s: floor.kind must be floor or lava" % source)
@@ -329,15 +371,43 @@ class World:
                                             _float(reg, "texture_contrast",
                                                    self.floor_texture_contrast, where)))
 
+    def _load_lighting(self, lighting):
+        """Light on the floor: a linear brightness gradient and shadow (or sunlit) polygons."""
+        self.light_gradient = None
+        grad = lighting.get("gradient")
+        if grad:
+            where = "lighting.gradient"
+            try:
+                a = (float(grad["from"][0]), float(grad["from"][1]))
+                b = (float(grad["to"][0]), float(grad["to"][1]))
+            except (KeyError, TypeError, ValueError, IndexError):
+                raise WorldError("%s: needs from: [x, y] and to: [x, y]" % where)
+            if a == b:
+                raise WorldError("%s: from and to must differ" % where)
+            self.light_gradient = LightGradient(a, b, _float(grad, "gain_from", 1.0, where),
+                                                _float(grad, "gain_to", 1.0, where))
+        self.light_patches = []
+        for i, sh in enumerate(lighting.get("shadows") or []):
+            where = "lighting.shadows[%d]" % i
+            if "polygon" not in sh:
+                raise WorldError("%s: needs `polygon`" % where)
+            gain = _float(sh, "gain", 0.55, where)
+            soft = _float(sh, "soft_m", 0.0, where)
+            if gain < 0 or soft < 0:
+                raise WorldError("%s: gain and soft_m must be >= 0" % where)
+            self.light_patches.append(LightPatch(geometry.as_points(sh["polygon"]), gain, soft))
+
+    def _load_lines(self, lines):
         self.lines = []
-        for i, ln in enumerate(spec.get("lines") or []):
+        for i, ln in enumerate(lines):
             where = "lines[%d]" % i
             pts, closed = _polyline(ln, where)
             self.lines.append(PaintedLine(pts, _float(ln, "width_m", 0.03, where),
                                           _bgr(ln.get("color"), (0, 220, 255), where), closed))
 
+    def _load_walls(self, walls):
         self.walls = []
-        for i, wl in enumerate(spec.get("walls") or []):
+        for i, wl in enumerate(walls):
             where = "walls[%d]" % i
             height = _float(wl, "height_m", 0.5, where)
             color = _bgr(wl.get("color"), DEFAULT_WALL_BGR, where)
@@ -353,19 +423,23 @@ class World:
             else:
                 self.walls.append(Wall(wl["from"], wl["to"], height, color))
 
+    def _load_boxes(self, boxes):
         self.boxes = []
-        for i, bx in enumerate(spec.get("boxes") or []):
+        for i, bx in enumerate(boxes):
             where = "boxes[%d]" % i
             self.boxes.append(Box(bx["center"], bx["size"], math.radians(float(bx.get("yaw_deg", 0))),
                                   _float(bx, "height_m", 0.3, where),
                                   _bgr(bx.get("color"), (70, 140, 60), where)))
 
-        self.targets = [Target(t, i) for i, t in enumerate(spec.get("targets") or [])]
+    def _load_targets(self, targets):
+        self.targets = [Target(t, i) for i, t in enumerate(targets)]
         names = [t.name for t in self.targets]
         if len(set(names)) != len(names):
-            raise WorldError("%s: target names must be unique, got %s" % (source, names))
+            raise WorldError("%s: target names must be unique, got %s" % (self.source, names))
 
-        # Obstacle segments (walls + box edges) for distances and LiDAR rays.
+    def _index_segments(self):
+        """Obstacle segments (walls + box edges) for distances and LiDAR rays, line segments for
+        distance_to_line."""
         seg_a, seg_b = [], []
         for wall in self.walls:
             seg_a.append(wall.a)
