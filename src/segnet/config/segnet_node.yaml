@@ -23,7 +23,14 @@ texture_max: 48.0             # gradient (Lab L units/px) of the last texture bi
 model_rate: 0.1               # how fast the floor model follows slow changes (per frame, 0..1)
 min_reference_agreement: 0.6  # share of the reference region that must still look like floor
 relearn_after_frames: 30      # frames of a persistent new look before it is learned as the floor
-top_band_frac: 0.08           # the top band of the image (above the horizon for a camera tilted down)...
+use_geometry: true            # use the camera mount below: horizon, foot of walls, tape, metres
+camera_height_m: 0.10         # lens above the floor (m); sim_bot's worlds and the JetBot: 0.10
+camera_tilt_deg: 20.0         # camera pitched down (deg); sim_bot's default world camera: 20
+camera_hfov_deg: 62.0         # horizontal field of view (deg)
+max_gap_m: 0.12               # bands across the floor shorter than this on the ground (tape) are floor
+edge_threshold: 10.0          # Lab distance that marks the foot of a wall of floor-like colour
+ahead_half_width_m: 0.1       # half-width of the lane whose floor end is reported as "ahead"
+top_band_frac: 0.08           # without geometry only: the top band of the image (above the horizon)...
 max_top_band_floor_frac: 0.9  # ...may hold at most this share of "floor" (more: a wall up close). 1 = off
 smoothing_alpha: 0.6          # temporal smoothing, weight of the newest frame (1 = none)
 morph_kernel_px: 3            # opening/closing kernel at the working resolution (1 = none)

@@ -5,7 +5,13 @@ Subscribes /camera/image_raw (sensor_msgs/Image). Publishes, one message per pro
 with the input image's header:
   /segnet_estimations/positions    sensor_msgs/PointCloud: points[0] = centroid of the floor
                                    region in image pixels (x right, y down, z 0); no points when
-                                   no floor is seen or the frame cannot be read
+                                   no floor is seen or the frame cannot be read. With the camera
+                                   geometry (~use_geometry) more points follow, in metres on the
+                                   floor from the point under the lens (x forward, y left, z 0),
+                                   named by the channel "kind": 0 the pixel centroid, 1 the
+                                   centroid on the floor, 2 the floor's far end straight ahead
+                                   (x = distance, inf: none in view), 3 the far boundary, one
+                                   point per column; readers of points[0] are unaffected
   /segnet_estimations/overlay      bgr8, the frame with the floor tinted (only while subscribed)
   /segnet_estimations/class_mask   mono8, 2 (SUN RGB-D floor) on the floor, 0 elsewhere
   /segnet_estimations/color_mask   bgr8, the floor in green (only while subscribed)
@@ -17,7 +23,7 @@ import sys
 
 import rospy
 from geometry_msgs.msg import Point32
-from sensor_msgs.msg import Image, PointCloud
+from sensor_msgs.msg import ChannelFloat32, Image, PointCloud
 
 from morbot_common.image_codec import array_to_image
 from morbot_common.image_node import LOG_PERIOD_S, CameraFrames, run_node
@@ -54,11 +60,15 @@ def appearance_from_params():
                         ("sensitivity", 0.5, 1.0), ("model_rate", 0.0, 1.0),
                         ("min_reference_agreement", 0.0, 1.0), ("top_band_frac", 0.0, 0.5),
                         ("max_top_band_floor_frac", 0.0, 1.0), ("smoothing_alpha", 0.01, 1.0),
-                        ("min_floor_fraction", 0.0, 0.5), ("texture_max", 1.0, 255.0)):
+                        ("min_floor_fraction", 0.0, 0.5), ("texture_max", 1.0, 255.0),
+                        ("camera_height_m", 0.01, 5.0), ("camera_tilt_deg", -80.0, 80.0),
+                        ("camera_hfov_deg", 5.0, 170.0), ("max_gap_m", 0.0, 1.0),
+                        ("edge_threshold", 1.0, 100.0), ("ahead_half_width_m", 0.0, 2.0)):
         p[key] = get_param("~" + key, float(getattr(d, key)), float, lo, hi)
     for key, lo, hi in (("relearn_after_frames", 1, 100000), ("morph_kernel_px", 1, 15),
                         ("lightness_bins", 2, 64), ("chroma_bins", 2, 64), ("texture_bins", 1, 16)):
         p[key] = get_param("~" + key, getattr(d, key), int, lo, hi)
+    p["use_geometry"] = get_param("~use_geometry", d.use_geometry, bool)
     return AppearanceConfig(**p)
 
 
@@ -112,11 +122,19 @@ class SegNetNode:
         self.camera = CameraFrames("segnet", "/camera/image_raw", self.on_frame,
                                    self.on_bad_frame)
 
-    def _publish_positions(self, header, centroid_px):
+    def _publish_positions(self, header, centroid_px, ground=None):
         cloud = PointCloud()
         cloud.header = header
         if centroid_px is not None:
             cloud.points.append(Point32(x=centroid_px[0], y=centroid_px[1], z=0.0))
+            if ground is not None and ground.centroid_m is not None:
+                kinds = [0.0, 1.0, 2.0]
+                cloud.points.append(Point32(x=ground.centroid_m[0], y=ground.centroid_m[1], z=0.0))
+                cloud.points.append(Point32(x=ground.ahead_m, y=0.0, z=0.0))
+                for _, _, fwd, left in ground.boundary:
+                    cloud.points.append(Point32(x=fwd, y=left, z=0.0))
+                    kinds.append(3.0)
+                cloud.channels.append(ChannelFloat32(name="kind", values=kinds))
         self.positions_pub.publish(cloud)
 
     def on_bad_frame(self, msg):
@@ -131,7 +149,7 @@ class SegNetNode:
             self.camera.log_frame_failure(bgr, exc, what="segmentation")
             self._publish_positions(msg.header, None)
             return
-        self._publish_positions(msg.header, result.centroid_px)
+        self._publish_positions(msg.header, result.centroid_px, result.ground)
         if result.centroid_px is None:
             rospy.loginfo_throttle(LOG_PERIOD_S, "segnet: no floor: %s" % result.reason)
         stamp, frame = msg.header.stamp, msg.header.frame_id
