@@ -54,3 +54,37 @@ def test_constants_are_parameters():
     assert linear == pytest.approx(0.06)
     linear, angular, _ = law.compute((0.0, 100.0), W, H)
     assert linear == 0.3 and angular == pytest.approx(0.1)         # 0.5 * 0.5 = 0.25 -> 0.1
+
+
+# --- options: metric distance, turning in place to search -------------------------------------
+def test_metric_distance_stops_below_the_safety_distance_and_scales_speed_in_metres():
+    law = FloorDriveLaw(use_metric_distance=True, safety_distance_m=0.25, metric_linear_gain=0.5)
+    linear, angular, reason = law.compute((320.0, 440.0), W, H, ahead_m=1.2)   # 40 px: pixel rule would stop
+    assert reason == "" and linear == pytest.approx(0.6) and angular == pytest.approx(0.0)
+    linear, angular, reason = law.compute((320.0, 200.0), W, H, ahead_m=0.2)
+    assert (linear, angular) == (0.0, 0.0) and "0.20 m" in reason
+    assert law.compute((320.0, 200.0), W, H, ahead_m=None)[:2] == (0.0, 0.0)   # no metres: stop
+    # the default stays the pixel rule, whatever ahead_m says
+    assert FloorDriveLaw().compute((320.0, 440.0), W, H, ahead_m=3.0)[:2] == (0.0, 0.0)
+
+
+def test_search_turn_turns_in_place_when_blocked_and_gives_up_after_a_full_turn():
+    law = FloorDriveLaw(search_turn=True, search_angular=0.1, search_yaw_rate_radps=1.26)
+    full = 2 * math.pi / 1.26                                   # ~4.99 s
+    assert law.compute((320.0, 280.0), W, H, now_s=0.0)[0] > 0  # floor: drives
+    linear, angular, reason = law.compute(None, W, H, now_s=1.0)
+    assert (linear, angular) == (0.0, 0.1) and reason.startswith("searching")
+    linear, angular, _ = law.compute(None, W, H, now_s=1.0 + full - 0.1)
+    assert (linear, angular) == (0.0, 0.1)                      # still within one turn
+    linear, angular, reason = law.compute(None, W, H, now_s=1.0 + full + 0.1)
+    assert (linear, angular) == (0.0, 0.0) and reason.startswith("gave up")
+    assert law.compute(None, W, H, now_s=100.0)[:2] == (0.0, 0.0)   # stays given up
+    # floor again: drives, and a new block starts a new search
+    assert law.compute((320.0, 280.0), W, H, now_s=101.0)[0] > 0
+    assert law.compute((320.0, 430.0), W, H, now_s=102.0)[:2] == (0.0, 0.1)
+
+
+def test_without_search_turn_a_blocked_robot_just_stops():
+    law = FloorDriveLaw()
+    for t in (0.0, 1.0, 10.0):
+        assert law.compute(None, W, H, now_s=t)[:2] == (0.0, 0.0)

@@ -108,3 +108,24 @@ def test_a_lava_gap_is_not_bridged_but_tape_is():
         row = int(GroundGeometry().row_for_distance(beyond, 640, 480))
         floor = result.floor_full()
         assert bool(floor[row, 300:340].all()) == bridged, (width_m, row)
+
+
+def test_driving_over_tape_the_floor_stays_found_while_the_tape_is_under_the_camera():
+    # real_room's tape (5 cm) is at x = -1.4: from x = -1.64 to -1.52 it fills the region in
+    # front of the robot that the floor's look is learnt from; the floor beyond is still found.
+    from sim_bot.renderer import Renderer
+    from sim_bot.world import load_world
+
+    world = load_world("real_room")
+    renderer = Renderer(world)
+    seg = _segmenter_for(world)
+    agreements = []
+    for x in np.arange(-1.80, -1.40, 0.04):
+        pose = (float(x), 0.0, 0.0)
+        result = seg.segment(renderer.render(pose))
+        agreements.append(seg.last_agreement)
+        truth = seg_fixtures.sim_floor_truth(world, renderer, pose)
+        score = seg_fixtures.iou(result.floor_full(), truth)
+        assert result.centroid_px is not None, "x=%.2f: %s" % (x, result.reason)
+        assert score >= 0.95, "x=%.2f: IoU %.3f" % (x, score)
+    assert min(agreements) < 0.3            # the tape did fill the reference region

@@ -22,6 +22,16 @@ from workshop.seg_drive_law import (ORIGINAL_ANGULAR_GAIN, ORIGINAL_LINEAR_GAIN,
 LOG_PERIOD_S = 5.0
 
 
+def _ahead_m(cloud):
+    """The floor's far end straight ahead (m): the point of kind 2 in segnet's cloud, or None."""
+    for channel in cloud.channels:
+        if channel.name == "kind" and len(channel.values) == len(cloud.points):
+            for point, kind in zip(cloud.points, channel.values):
+                if int(kind) == 2:
+                    return float(point.x)
+    return None
+
+
 class SegDriveNode:
     def __init__(self):
         self.law = FloorDriveLaw(
@@ -29,7 +39,13 @@ class SegDriveNode:
             linear_gain=get_param("~linear_gain", ORIGINAL_LINEAR_GAIN, float, 0.0),
             max_linear=get_param("~max_linear", ORIGINAL_MAX_LINEAR, float, 0.0, 1.0),
             angular_gain=get_param("~angular_gain", ORIGINAL_ANGULAR_GAIN, float),
-            max_angular=get_param("~max_angular", 1.0, float, 0.0, 10.0))
+            max_angular=get_param("~max_angular", 1.0, float, 0.0, 10.0),
+            use_metric_distance=get_param("~use_metric_distance", False, bool),
+            safety_distance_m=get_param("~safety_distance_m", 0.25, float, 0.0, 10.0),
+            metric_linear_gain=get_param("~metric_linear_gain", 0.5, float, 0.0, 10.0),
+            search_turn=get_param("~search_turn", False, bool),
+            search_angular=get_param("~search_angular", 0.1, float, -1.0, 1.0),
+            search_yaw_rate_radps=get_param("~search_yaw_rate_radps", 1.26, float, 0.0, 20.0))
         self.timeout_s = get_param("~positions_timeout_s", 0.5, float, 0.05, 60.0)
         self._lock = threading.Lock()
         self._size = (0, 0)
@@ -64,7 +80,8 @@ class SegDriveNode:
         with self._lock:
             self._last_cloud_s = rospy.get_time()
             width, height = self._size
-        linear, angular, reason = self.law.compute(centroid, width, height)
+        linear, angular, reason = self.law.compute(centroid, width, height, _ahead_m(msg),
+                                                   rospy.get_time())
         self.cmd_pub.publish(linear, angular)
         self._log_reason(reason)
 

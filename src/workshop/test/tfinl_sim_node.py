@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node for tfinl_sim.test (and tfinl_sim_no_controller.test, ~mode still): the robot drives on the floor strip for duration_s, never
 leaves the floor (ground truth, every /sim_bot/state message), covers >= min_distance_m and ends
-stopped at the dead end. Writes tfinl/summary.json and tfinl/trajectory.csv as artefacts."""
+stopped at the dead end (~require_dead_end, default true; false for a room the robot roams). Writes tfinl/summary.json and tfinl/trajectory.csv as artefacts."""
 import csv
 import json
 import math
@@ -36,7 +36,9 @@ class LavaMargin:
         ys = y0 + res_m * np.arange(int((y1 - y0) / res_m) + 1)
         gx, gy = np.meshgrid(xs, ys)
         floor = world.floor_mask(gx.ravel(), gy.ravel()).reshape(gx.shape).astype(np.uint8)
-        self.dist_m = cv2.distanceTransform(floor, cv2.DIST_L2, 5) * res_m
+        # outside the bounds is not floor either (a room without lava: the margin to its walls)
+        floor = np.pad(floor, 1)
+        self.dist_m = cv2.distanceTransform(floor, cv2.DIST_L2, 5)[1:-1, 1:-1] * res_m
 
     def at(self, points):
         cols = np.clip(np.round((points[:, 0] - self.x0) / self.res).astype(int), 0, self.dist_m.shape[1] - 1)
@@ -146,10 +148,16 @@ class TfinlSimTest(unittest.TestCase):
 
         self.assertEqual(off_floor, [], "the footprint left the floor at %s" % off_floor[:5])
         self.assertGreaterEqual(distance_m, rospy.get_param("~min_distance_m", 3.0))
+        self.assertGreater(rows[-1][-1], 0.0, "ended on the floor, before the lava")
+        if rospy.has_param("~must_reach_x"):   # crossed what lies across the floor before that x
+            max_x = max(r[1] for r in rows)
+            self.assertGreater(max_x, rospy.get_param("~must_reach_x"),
+                               "got no further east than x = %.2f m" % max_x)
+        if not rospy.get_param("~require_dead_end", True):
+            return       # a room without a dead end: the robot may roam as long as it stays on floor
         self.assertTrue(stopped_at_end, "still moving at the end")
         self.assertLess(to_dead_end, rospy.get_param("~dead_end_radius_m", 0.6),
                         "stopped %.2f m from the dead end" % to_dead_end)
-        self.assertGreater(rows[-1][-1], 0.0, "stopped on the floor, before the lava")
 
     def check_still(self):
         """with_controller:=false: seg_drive commands a move, the sim robot does not move."""

@@ -230,6 +230,10 @@ class AppearanceFloorSegmenter:
         accepted = self._model[ref_index] >= self._threshold
         self.last_agreement = float(accepted.mean()) if accepted.size else 0.0
         if self.last_agreement < float(self.cfg.min_reference_agreement):
+            if self.geometry is not None:
+                bridged = self._floor_beyond_a_band(index, full_size)
+                if bridged is not None:
+                    return bridged
             self._disagree_frames += 1
             if self._disagree_frames >= int(self.cfg.relearn_after_frames):
                 # A new floor (other material, other light) that has persisted: learn it afresh,
@@ -254,6 +258,37 @@ class AppearanceFloorSegmenter:
             self._model = model / float(model.max())
             self._threshold = self._threshold_for(self._model, ref_index[accepted])
         return self._classify(self._model, self._threshold, index, full_size, fresh=False)
+
+    def _floor_beyond_a_band(self, index, full_size):
+        """With the camera geometry: the reference region shows a band across the floor (tape
+        right under the camera) when, in the columns, the floor's look resumes within max_gap_m
+        of the bottom row. Then that floor is the result (the model is not updated); else None."""
+        candidate = (self._model[index] >= self._threshold)
+        h, w = candidate.shape
+        dist = self.geometry.row_distance_m(w, h)
+        grown = np.zeros((h, w), np.uint8)
+        first = h - 1 - np.argmax(candidate[::-1], axis=0)      # lowest candidate row per column
+        has = candidate.any(axis=0)
+        for c in np.nonzero(has)[0]:
+            r = int(first[c])
+            if r < h - 1 and dist[max(0, r - 1)] - dist[h - 1] > float(self.cfg.max_gap_m):
+                continue
+            top = r
+            while top - 1 >= 0 and candidate[top - 1, c]:
+                top -= 1
+            grown[top:, c] = 1
+        if grown[h - 1].mean() < 0.5:
+            return None
+        score = floor_columns(grown, self._lab, self.geometry, max_gap_m=float(self.cfg.max_gap_m),
+                              edge_threshold=float(self.cfg.edge_threshold)).astype(np.float32)
+        result = floor_mask.finish(score, self._smoother, full_size, threshold=0.5,
+                                   kernel_px=self.cfg.morph_kernel_px,
+                                   min_floor_fraction=self.cfg.min_floor_fraction)
+        if result.centroid_px is None:
+            return None
+        result.ground = floor_mask.ground_report(result, self.geometry,
+                                                 float(self.cfg.ahead_half_width_m))
+        return result
 
     def _grow(self, candidate):
         """Region growing from the reference region through candidate pixels.

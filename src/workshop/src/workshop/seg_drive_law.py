@@ -10,6 +10,16 @@ bottom centre of the image (where the robot stands):
 
 On the JetBot both are motor values (left = x - z, right = x + z, each in [-1, 1]).
 No floor (an empty cloud), no image size yet, or a centroid that is not a finite number -> stop.
+
+Options (off by default, so the law above is what runs):
+- use_metric_distance: the distance is the floor's far end straight ahead in metres, as segnet
+  measures it with the camera's geometry (ahead_m): ahead_m < safety_distance_m -> stop;
+  linear.x = clamp(metric_linear_gain * ahead_m, 0, max_linear); angular.z as above.
+- search_turn: when blocked (no floor, or too little ahead) the robot turns in place
+  (angular.z = search_angular, linear.x = 0) to look for floor again, and gives up (stops) after
+  a full turn: 2 pi / search_yaw_rate_radps seconds, search_yaw_rate_radps being the robot's yaw
+  rate at that command (JetBot: 2 * 0.63 m/s / 0.10 m * search_angular = 1.26 rad/s at 0.1).
+  Floor found again resets the search.
 """
 import math
 
@@ -32,14 +42,51 @@ class FloorDriveLaw:
 
     def __init__(self, safety_distance_px=ORIGINAL_SAFETY_DISTANCE_PX,
                  linear_gain=ORIGINAL_LINEAR_GAIN, max_linear=ORIGINAL_MAX_LINEAR,
-                 angular_gain=ORIGINAL_ANGULAR_GAIN, max_angular=math.inf):
+                 angular_gain=ORIGINAL_ANGULAR_GAIN, max_angular=math.inf,
+                 use_metric_distance=False, safety_distance_m=0.25, metric_linear_gain=0.5,
+                 search_turn=False, search_angular=0.1, search_yaw_rate_radps=1.26):
         self.safety_distance_px = float(safety_distance_px)
         self.linear_gain = float(linear_gain)
         self.max_linear = float(max_linear)
         self.angular_gain = float(angular_gain)
         self.max_angular = float(max_angular)
+        self.use_metric_distance = bool(use_metric_distance)
+        self.safety_distance_m = float(safety_distance_m)
+        self.metric_linear_gain = float(metric_linear_gain)
+        self.search_turn = bool(search_turn)
+        self.search_angular = float(search_angular)
+        self.search_yaw_rate_radps = float(search_yaw_rate_radps)
+        self._search_start_s = None
+        self._gave_up = False
 
-    def compute(self, centroid_px, width_px, height_px):
+    @property
+    def full_turn_s(self):
+        """Seconds a full turn in place takes at search_angular (inf: the robot does not turn)."""
+        rate = abs(self.search_yaw_rate_radps)
+        return 2.0 * math.pi / rate if rate > 0 else math.inf
+
+    def compute(self, centroid_px, width_px, height_px, ahead_m=None, now_s=None):
+        """-> (linear_x, angular_z, reason). ahead_m: the floor's far end straight ahead (m) or
+        None (used with use_metric_distance); now_s: the time in s (needed by search_turn)."""
+        linear, angular, reason = self._drive(centroid_px, width_px, height_px, ahead_m)
+        if not self.search_turn or now_s is None or reason == "no image size yet":
+            return linear, angular, reason
+        if not reason:
+            self._search_start_s, self._gave_up = None, False
+            return linear, angular, reason
+        if self._gave_up:
+            return 0.0, 0.0, "gave up: no floor found in a full turn (%s)" % reason
+        if self._search_start_s is None:
+            self._search_start_s = float(now_s)
+        elapsed = float(now_s) - self._search_start_s
+        if elapsed >= self.full_turn_s:
+            self._gave_up = True
+            return 0.0, 0.0, "gave up: no floor found in a full turn (%s)" % reason
+        turned_deg = math.degrees(elapsed * abs(self.search_yaw_rate_radps))
+        return 0.0, self.search_angular, "searching: turning in place for floor, %.0f of 360 deg " \
+            "(%s)" % (turned_deg, reason)
+
+    def _drive(self, centroid_px, width_px, height_px, ahead_m):
         if not width_px or not height_px or width_px <= 0 or height_px <= 0:
             return 0.0, 0.0, "no image size yet"
         if centroid_px is None:
@@ -48,11 +95,19 @@ class FloorDriveLaw:
         if not (math.isfinite(cx) and math.isfinite(cy)):
             return 0.0, 0.0, "floor centroid is not a finite number"
         half_w = width_px / 2.0
-        distance_px = math.hypot(cx - half_w, cy - height_px)
-        if distance_px < self.safety_distance_px:
-            return 0.0, 0.0, "floor ends %.0f px ahead (< %.0f px): stop" % (
-                distance_px, self.safety_distance_px)
-        linear = min(max(self.linear_gain * distance_px, 0.0), self.max_linear)
+        if self.use_metric_distance:
+            if ahead_m is None or math.isnan(ahead_m):
+                return 0.0, 0.0, "no floor distance in metres (segnet without camera geometry?)"
+            if ahead_m < self.safety_distance_m:
+                return 0.0, 0.0, "floor ends %.2f m ahead (< %.2f m): stop" % (
+                    ahead_m, self.safety_distance_m)
+            linear = min(max(self.metric_linear_gain * ahead_m, 0.0), self.max_linear)
+        else:
+            distance_px = math.hypot(cx - half_w, cy - height_px)
+            if distance_px < self.safety_distance_px:
+                return 0.0, 0.0, "floor ends %.0f px ahead (< %.0f px): stop" % (
+                    distance_px, self.safety_distance_px)
+            linear = min(max(self.linear_gain * distance_px, 0.0), self.max_linear)
         angular = self.angular_gain * (half_w - cx) / float(width_px)
         angular = max(-self.max_angular, min(self.max_angular, angular))
         return linear, angular, ""
