@@ -68,13 +68,24 @@ class SegnetBadInputTest(unittest.TestCase):
         bgr = floor_frame()
         good = array_to_image(bgr)
         cloud = self.send(good)
-        self.assertEqual(len(cloud.points), 1)
+        self.assertGreaterEqual(len(cloud.points), 1)
         self.assertEqual(cloud.header.frame_id, "camera")
         self.assertAlmostEqual(cloud.points[0].x, 319.5, delta=6)
         self.assertAlmostEqual(cloud.points[0].y, 389.5, delta=8)
+        # with the camera geometry (default) the metric points follow, named by a "kind" channel
+        kinds = [c for c in cloud.channels if c.name == "kind"]
+        self.assertEqual(len(kinds), 1)
+        kind = list(kinds[0].values)
+        self.assertEqual(len(kind), len(cloud.points))
+        self.assertEqual(kind[:3], [0.0, 1.0, 2.0])
+        self.assertTrue(all(k == 3.0 for k in kind[3:]) and len(kind) > 3)
+        centroid_m = cloud.points[1]
+        self.assertGreater(centroid_m.x, 0.0)            # on the floor ahead of the lens
+        self.assertLess(abs(centroid_m.y), 0.1)          # centred floor: straight ahead
+        self.assertGreater(cloud.points[2].x, centroid_m.x)   # its far end lies beyond
 
         rgb = array_to_image(np.ascontiguousarray(bgr[:, :, ::-1]), encoding="rgb8")
-        self.assertEqual(len(self.send(rgb).points), 1, "rgb8 is read")
+        self.assertGreaterEqual(len(self.send(rgb).points), 1, "rgb8 is read")
 
         wrong = Image(height=480, width=640, encoding="16UC1", step=1280,
                       data=bytes(480 * 1280))
@@ -89,7 +100,7 @@ class SegnetBadInputTest(unittest.TestCase):
         self.assertEqual(len(self.send(array_to_image(lava)).points), 0, "lava is not floor")
         # and the node still works
         cloud = self.send(array_to_image(bgr))
-        self.assertEqual(len(cloud.points), 1)
+        self.assertGreaterEqual(len(cloud.points), 1)
 
         # the overlay and masks were published (we subscribe) with the frame's size
         deadline = time.monotonic() + 5
