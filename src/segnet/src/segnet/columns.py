@@ -51,59 +51,64 @@ def floor_columns(grown, lab, geometry, max_gap_m=0.12, edge_threshold=10.0,
     grown_b = grown.astype(bool)
     grown_b[:first_floor_row] = False
     labf = lab.astype(np.float32)
-    light = np.maximum(labf[:, :, 0], 1.0)
+    light = labf[:, :, 0]
     lo, hi = float(lightness_ratio[0]), float(lightness_ratio[1])
-    tops = np.full(w, h, np.int64)
-    for c in range(w):
-        if not grown_b[h - 1, c]:
-            continue                         # the floor does not reach the bottom here
-        top = _run_top(grown_b[:, c], h - 1)
-        while top > first_floor_row:
-            ref = labf[top:min(h, top + 3), c].mean(axis=0)
-            ratio = light[first_floor_row:top, c] / max(1.0, float(ref[0]))
-            col = labf[first_floor_row:top, c]
-            match = ((ratio >= lo) & (ratio <= hi)
-                     & (np.abs(col[:, 1] - ref[1]) <= match_chroma)
-                     & (np.abs(col[:, 2] - ref[2]) <= match_chroma))
-            if match[-1]:
-                top = first_floor_row + _run_top(match, len(match) - 1)
-                continue
-            rows = np.nonzero(match)[0]
-            if rows.size == 0:
-                break
-            far = first_floor_row + int(rows[-1])    # where the floor resumes
+    cols = np.arange(w)
+    rows = np.arange(h)[:, None]
+    active = grown_b[h - 1]                       # the floor reaches the bottom here
+    tops = np.where(active, boundary_rows(grown_b), h).astype(np.int64)
+    below_horizon = rows >= first_floor_row
+    for _ in range(h):                            # each pass moves every open column up
+        walking = active & (tops > first_floor_row)
+        if not walking.any():
+            break
+        # the floor just below the current top (3 rows), per column
+        idx = np.clip(tops[None, :] + np.arange(3)[:, None], 0, h - 1)
+        ref = labf[idx, cols[None, :]].mean(axis=0)                 # (w, 3)
+        ratio = light / np.maximum(1.0, ref[None, :, 0])
+        match = ((ratio >= lo) & (ratio <= hi)
+                 & (np.abs(labf[:, :, 1] - ref[None, :, 1]) <= match_chroma)
+                 & (np.abs(labf[:, :, 2] - ref[None, :, 2]) <= match_chroma)
+                 & below_horizon & (rows < tops[None, :]))
+        miss = ~match & (rows < tops[None, :])
+        last_miss = np.where(miss, rows, first_floor_row - 1).max(axis=0)   # nearest miss above
+        new_tops = tops.copy()
+        run_up = walking & (last_miss < tops - 1)          # the pixel above continues the floor
+        new_tops[run_up] = last_miss[run_up] + 1
+        gap = walking & ~run_up
+        far = np.where(match, rows, -1).max(axis=0)        # where the floor resumes, per column
+        gap &= far >= first_floor_row
+        if gap.any():
+            g = np.nonzero(gap)[0]
             # the gap's length on the ground, less a row at each end for the blur of its edges
-            if dist[far + 1] - dist[min(h - 1, top + 1)] > max_gap_m and top - far > 2:
-                break
-            top = first_floor_row + _run_top(match, int(rows[-1]))
-        if horizon_in_view and top <= first_floor_row:
-            # floor-looking up to the horizon: a vertical surface stands on the floor. Just below
-            # the horizon it is that surface; its foot is where the column first departs from
-            # its look (a colour edge, or the floor's texture starting).
-            surface = labf[first_floor_row:min(h, first_floor_row + 2), c].mean(axis=0)
-            d = labf[first_floor_row:, c] - surface
-            departs = np.nonzero(np.sqrt((d * d).sum(axis=1)) > edge_threshold)[0]
-            if departs.size == 0:
-                continue                     # no foot in view: a wall up close
-            top = first_floor_row + int(departs[0])
-        tops[c] = top
+            length = dist[np.minimum(far[g] + 1, h - 1)] - dist[np.minimum(tops[g] + 1, h - 1)]
+            ok = (length <= max_gap_m) | (tops[g] - far[g] <= 2)
+            g = g[ok]
+            above_far = miss[:, g] & (rows < far[g][None, :])
+            new_tops[g] = np.where(above_far, rows, first_floor_row - 1).max(axis=0) + 1
+        if np.array_equal(new_tops, tops):
+            break
+        tops = new_tops
+    if horizon_in_view:
+        # floor-looking up to the horizon: a vertical surface stands on the floor. Just below
+        # the horizon it is that surface; its foot is where the column first departs from its
+        # look (a colour edge, or the floor's texture starting).
+        at_horizon = active & (tops <= first_floor_row)
+        if at_horizon.any():
+            c = np.nonzero(at_horizon)[0]
+            surface = labf[first_floor_row:min(h, first_floor_row + 2)][:, c].mean(axis=0)
+            d = labf[first_floor_row:, c] - surface[None]
+            departs = np.sqrt((d * d).sum(axis=2)) > edge_threshold
+            found = departs.any(axis=0)
+            tops[c] = np.where(found, first_floor_row + np.argmax(departs, axis=0), h)
     k = int(median_columns)
     if k > 1:
         pad = k // 2
         padded = np.pad(tops, pad, mode="edge")
         windows = np.stack([padded[i:i + w] for i in range(k)])
         tops = np.median(windows, axis=0).astype(np.int64)
-    rows = np.arange(h)[:, None]
     out[:] = rows >= tops[None, :]
     return out
-
-
-def _run_top(col, start):
-    """Top row of the run of True in col that contains row `start` (walking up)."""
-    r = start
-    while r - 1 >= 0 and col[r - 1]:
-        r -= 1
-    return r
 
 
 def boundary_rows(mask):
