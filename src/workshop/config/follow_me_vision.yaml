@@ -2,7 +2,7 @@
 # from other frame sizes are scaled first), times in seconds. Loaded by launch/follow_me.launch.
 
 person_class_id: 1               # "person" in the SSD COCO labels
-min_score: 0.65                  # detections below this confidence are ignored
+min_score: 0.45                  # detections below this confidence are ignored (NanoDet scores; sim and robot alike)
 max_disappeared_frames: 30       # ~2 s at 12-14 fps before the target counts as lost
 duplicate_overlap: 0.8           # a person box this much inside a better one is the same person twice: dropped
 max_match_distance_px: 120.0     # a box farther than this (or 0.75 x the box width) is a new person

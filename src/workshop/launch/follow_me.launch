@@ -33,10 +33,13 @@
   <arg name="broker_cafile" default=""/>
 
   <arg name="start_vision" default="true"/>       <!-- false: the vision program runs elsewhere -->
-  <!-- vision side confidence threshold: 0.65 (thesis) on the robot; the simulated person (a photo
-       seen from 0.25 m height) scores 0.5-0.75 on NanoDet, hence 0.45 in the sim -->
-  <arg name="min_score" default="$(eval 0.45 if sim else 0.65)"/>
-  <arg name="detect_threshold" default="$(eval 0.4 if sim else 0.5)"/>  <!-- detectnet's own threshold -->
+  <!-- One setting in the simulator and on the robot. The thesis's 0.65 (and the wiki's 0.5) were
+       chosen for SSD-MobileNet scores; the shipped NanoDet scores people lower: on real photos
+       (benchmarks/bench_person_recall.py) 0.4 keeps every close and whole-body person and finds
+       no person on people-free photos, and the simulated person (a photo seen from 0.25 m
+       height) scores 0.5-0.75. -->
+  <arg name="min_score" default="0.45"/>          <!-- vision side: a person box below this is ignored -->
+  <arg name="detect_threshold" default="0.4"/>    <!-- detectnet's own threshold -->
   <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
   <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
   <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
