@@ -46,8 +46,9 @@ def test_a_centred_target_of_the_desired_size_gives_zero_and_a_too_close_one_bac
 
 
 def test_limits_clamp_both_axes_and_reverse_separately():
+    # (hold_size_fraction 0: the 600 px box would otherwise count as up close and hold still)
     law = FollowLeaderLaw(angular_gain=0.01, linear_gain=0.05, max_linear=0.4, max_angular=0.3,
-                          max_reverse=0.1)
+                          max_reverse=0.1, hold_size_fraction=0.0)
     law.set_image_size(W, H)
     far_left = law.update([person(cx=0, size_x=10)], 1.0)
     assert (far_left.linear_x, far_left.angular_z) == (pytest.approx(0.4), pytest.approx(0.3))
@@ -140,3 +141,23 @@ def test_target_id_accepts_ids_and_class_names_and_refuses_the_rest():
     for bad in ("unicorn", "", None, -3, True, 2.5, [1]):
         with pytest.raises(ValueError):
             resolve_target_id(bad, labels)
+
+
+def test_up_close_the_robot_holds_still_facing_the_person_instead_of_backing_off():
+    law = FollowLeaderLaw(target_id=1)
+    law.set_image_size(640, 480)
+    # twice the desired size (0.8 * 640 = 512 px), a little right of centre: no reversing,
+    # but still turning to face them
+    cmd = law.update([Candidate(1, 0.9, 380.0, 240.0, 520.0, 520.0)], 1.0)
+    assert cmd.linear_x == 0.0 and cmd.reason.startswith("holding")
+    assert cmd.angular_z == pytest.approx(-0.0005 * 60.0)
+    # the box spans the whole width: its centre means nothing, hold still
+    cmd = law.update([Candidate(1, 0.9, 300.0, 240.0, 640.0, 480.0)], 1.1)
+    assert (cmd.linear_x, cmd.angular_z) == (0.0, 0.0)
+    # just below the hold size the original law still backs off
+    cmd = law.update([Candidate(1, 0.9, 320.0, 240.0, 500.0, 500.0)], 1.2)
+    assert cmd.linear_x == pytest.approx(-0.0009 * (500.0 - 256.0)) and cmd.reason == "following"
+    # off: the original law
+    law = FollowLeaderLaw(target_id=1, hold_size_fraction=0.0)
+    law.set_image_size(640, 480)
+    assert law.update([Candidate(1, 0.9, 320.0, 240.0, 600.0, 600.0)], 1.0).linear_x < 0

@@ -38,7 +38,8 @@ class AIDriverNode:
             min_score=get_param("~min_score", 0.0, float, 0.0, 1.0),
             stale_timeout_s=get_param("~stale_timeout_s", 1.0, float, 0.05, 60.0),
             reacquire_radius_px=get_param("~reacquire_radius_px", 120.0, float, 0.0),
-            memory_s=get_param("~memory_s", 1.0, float, 0.0))
+            memory_s=get_param("~memory_s", 1.0, float, 0.0),
+            hold_size_fraction=get_param("~hold_size_fraction", 0.8, float, 0.0, 2.0))
         self._lock = threading.Lock()
         self._last_msg_s = None
         self._last_kind = None

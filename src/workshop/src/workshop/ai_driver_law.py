@@ -19,6 +19,10 @@ Fixed against the original workshop script (which kept the same interface):
     it was seen recently, else the largest box), so the robot gets one command per frame instead
     of one per person (jitter);
   - stale detections (older than stale_timeout_s) -> stop.
+  - up close (bbox_size_px >= hold_size_fraction * width, default 0.8: twice the desired size,
+    the person fills the frame) the robot holds still facing them (linear.x = 0, angular.z
+    centring them) instead of backing off and losing them; when the box spans the whole width
+    (>= 0.95 of it) its centre says nothing about where they are, so angular.z is 0 too.
 
     law = FollowLeaderLaw(target_id=1)
     law.set_image_size(640, 480)
@@ -99,13 +103,16 @@ class FollowLeaderLaw:
     reacquire_radius_px: a candidate within this distance of the last target's centre keeps being
     followed; farther ones count as a different target (then the largest box wins).
     memory_s: how long the last target's position is remembered for that choice.
+    hold_size_fraction: a box this big ((size_x + size_y) / 2 as a fraction of the image width)
+    means the person is up close: hold still facing them (<= 0: off, the original law).
     """
 
     def __init__(self, target_id=1, angular_gain=ORIGINAL_ANGULAR_GAIN, linear_gain=ORIGINAL_LINEAR_GAIN,
                  desired_size_fraction=ORIGINAL_DESIRED_SIZE_FRACTION, max_linear=0.5, max_angular=0.5,
                  max_reverse=0.3, min_score=0.0, stale_timeout_s=1.0, reacquire_radius_px=120.0,
-                 memory_s=1.0):
+                 memory_s=1.0, hold_size_fraction=0.8):
         self.target_id = int(target_id)
+        self.hold_size_fraction = float(hold_size_fraction)
         self.angular_gain = float(angular_gain)
         self.linear_gain = float(linear_gain)
         self.desired_size_fraction = float(desired_size_fraction)
@@ -159,7 +166,18 @@ class FollowLeaderLaw:
             return Command(0.0, 0.0, None, "no target (class %d) in view" % self.target_id)
         self._last_target, self._last_target_s = target, now_s
         linear, angular = self.control(target)
+        if self.is_up_close(target):
+            width = float(self.image_width_px)
+            angular = 0.0 if target.size_x_px >= 0.95 * width else angular
+            return Command(0.0, angular, target, "holding: the person is up close")
         return Command(linear, angular, target, "following")
+
+    def is_up_close(self, target):
+        """True when the target's box is at least hold_size_fraction of the image width."""
+        if self.hold_size_fraction <= 0 or self.image_width_px <= 0:
+            return False
+        size = (target.size_x_px + target.size_y_px) / 2.0
+        return size >= self.hold_size_fraction * float(self.image_width_px)
 
     def control(self, target):
         """(linear.x, angular.z) for one target: the original law, then the limits."""
