@@ -26,10 +26,11 @@ from test_web_video_streams import LocalTopics
 def server():
     bus = LocalTopics()
     hub = StreamHub(bus.subscribe, bus.unsubscribe, linger_s=0.5)
-    topics = ["/cam", "/mask", "/odd<b>&name"]
-    app = VideoServerApp(hub, lambda: list(topics), config=ServerConfig(snapshot_timeout_s=0.5))
+    types = {"/cam": "sensor_msgs/Image", "/mask": "sensor_msgs/Image", "/silent": "sensor_msgs/Image",
+             "/odd<b>&name": "sensor_msgs/Image", "/rosout": "rosgraph_msgs/Log"}
+    app = VideoServerApp(hub, lambda: dict(types), config=ServerConfig(snapshot_timeout_s=0.5))
     port = app.start("127.0.0.1", 0)
-    app.bus, app.port = bus, port
+    app.bus, app.port, app.types = bus, port, types
     yield app
     app.stop()
 
@@ -141,8 +142,11 @@ def test_snapshot_is_one_jpeg_of_the_source_or_requested_size(server):
     finally:
         stop.set()
         pub.join()
-    status, _, body = get(server, "/snapshot?topic=/nobody")
-    assert status == 503 and b"/nobody" in body
+    status, _, body = get(server, "/snapshot?topic=/nobody")  # the master lists no /nobody
+    assert status == 404 and b"/nobody is not published" in body
+    status, _, body = get(server, "/snapshot?topic=/silent")  # listed, but no frame comes
+    assert status == 503 and b"/silent" in body
+    assert server.bus.subscribe_calls.count("/nobody") == 0
 
 
 def test_stream_is_multipart_jpeg_with_the_reference_boundary(server):

@@ -19,9 +19,11 @@ class LocalTopics:
         self.callbacks = {}
         self.subscribe_calls = []
         self.unsubscribe_calls = []
+        self.kinds = {}
 
-    def subscribe(self, topic, callback):
+    def subscribe(self, topic, kind, callback):
         self.subscribe_calls.append(topic)
+        self.kinds[topic] = kind
         self.callbacks[topic] = callback
         return topic
 
@@ -48,7 +50,8 @@ def test_query_defaults_are_those_of_the_reference_server():
     o = options(quality=50, width=320, height=240, invert="")
     assert (o.quality, o.width, o.height, o.invert) == (50, 320, 240, True)
     assert options(invert="false").invert is False and options(invert=1).invert is True
-    assert options(width=-1, height=0).key == (95, -1, -1, False)
+    assert options(width=-1, height=0).key == options().key
+    assert options(quality=95).key != options().key  # "no quality asked" may pass a JPEG on
 
 
 @pytest.mark.parametrize("query", [dict(quality="high"), dict(quality=0), dict(quality=101),
