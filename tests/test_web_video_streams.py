@@ -189,3 +189,85 @@ def test_depth_images_stream_as_grey_scaled_to_their_maximum():
     msg.data = msg.data[:3]
     with pytest.raises(ValueError):
         image_to_display_bgr(msg)
+
+
+def compressed_msg(bgr, quality=80, fmt="jpeg"):
+    from sensor_msgs.msg import CompressedImage
+
+    ext = ".png" if fmt == "png" else ".jpg"
+    params = [] if fmt == "png" else [int(cv2.IMWRITE_JPEG_QUALITY), quality]
+    ok, buf = cv2.imencode(ext, bgr, params)
+    assert ok
+    return CompressedImage(format="bgr8; %s compressed bgr8" % fmt, data=buf.tobytes())
+
+
+def test_jpeg_headers_tell_size_and_the_quality_they_were_written_with():
+    from web_video_server.streams import jpeg_has_quality, jpeg_info
+
+    img = quadrant_pattern(160, 120)
+    for q in (10, 50, 80, 95):
+        info = jpeg_info(compressed_msg(img, q).data)
+        assert info[:2] == (160, 120)
+        assert jpeg_has_quality(info, q) and not jpeg_has_quality(info, q - 3)
+    assert jpeg_info(b"not a jpeg") is None and jpeg_info(compressed_msg(img, fmt="png").data) is None
+
+
+def test_a_compressed_topic_is_passed_on_without_re_encoding_when_size_and_quality_match():
+    bus = LocalTopics()
+    hub = StreamHub(bus.subscribe, bus.unsubscribe)
+    same = hub.acquire("/cam/compressed", options(quality=80), kind="compressed")
+    default = hub.acquire("/cam/compressed", options(), kind="compressed")
+    passthrough = hub.acquire("/cam/compressed", options(type="ros_compressed"), kind="compressed")
+    other_q = hub.acquire("/cam/compressed", options(quality=30), kind="compressed")
+    smaller = hub.acquire("/cam/compressed", options(quality=80, width=80, height=60), kind="compressed")
+    png = hub.acquire("/cam/compressed", options(type="png"), kind="compressed")
+    assert bus.subscribe_calls == ["/cam/compressed"] and bus.kinds["/cam/compressed"] == "compressed"
+    msg = compressed_msg(quadrant_pattern(160, 120), 80)
+    bus.publish("/cam/compressed", msg)
+    streams = (same, default, passthrough, other_q, smaller, png)
+    assert wait_until(lambda: all(s.seq == 1 for s in streams))
+    for s in (same, default, passthrough):
+        assert s.frame == msg.data and s.content_type == "image/jpeg"  # the very same bytes
+    assert hub.passed_through == 3 and hub.encodes == 3
+    assert len(other_q.frame) < len(msg.data) and decode(smaller.frame).shape == (60, 80, 3)
+    assert png.content_type == "image/png" and png.frame[:8] == b"\x89PNG\r\n\x1a\n"
+    assert decode(png.frame).shape == (120, 160, 3)
+    # A PNG CompressedImage: ros_compressed passes it on as image/png.
+    bus.publish("/cam/compressed", compressed_msg(quadrant_pattern(160, 120), fmt="png"))
+    assert wait_until(lambda: passthrough.seq == 2)
+    assert passthrough.content_type == "image/png"
+    hub.close()
+
+
+def test_the_source_is_the_compressed_companion_when_the_request_can_take_its_jpegs():
+    from web_video_server.streams import NotAnImage, choose_source
+
+    types = {"/cam": "sensor_msgs/Image", "/cam/compressed": "sensor_msgs/CompressedImage",
+             "/only_raw": "sensor_msgs/Image", "/log": "rosgraph_msgs/Log"}
+    assert choose_source("/cam", options(quality=80), types) == ("/cam/compressed", "compressed")
+    assert choose_source("/cam", options(type="ros_compressed"), types) == ("/cam/compressed", "compressed")
+    assert choose_source("/cam", options(invert=""), types) == ("/cam", "raw")
+    assert choose_source("/cam", options(type="png"), types) == ("/cam", "raw")
+    assert choose_source("/only_raw", options(), types) == ("/only_raw", "raw")
+    assert choose_source("/cam/compressed", options(), types) == ("/cam/compressed", "compressed")
+    assert choose_source("/not_yet", options(), types) is None
+    with pytest.raises(NotAnImage, match="rosgraph_msgs/Log"):
+        choose_source("/log", options(), types)
+    with pytest.raises(NotAnImage, match="vp9"):
+        options(type="vp9")
+
+
+def test_no_upscaling_and_a_cap_on_encode_pipelines():
+    from web_video_server.streams import Busy
+
+    bus = LocalTopics()
+    hub = StreamHub(bus.subscribe, bus.unsubscribe, max_pipelines=2)
+    big = hub.acquire("/cam", options(width=4096, height=4096))
+    bus.publish("/cam", array_to_image(quadrant_pattern(160, 120)))
+    assert wait_until(lambda: big.seq == 1)
+    assert decode(big.frame).shape == (120, 160, 3)
+    hub.acquire("/cam", options(quality=50))
+    hub.acquire("/cam", options(quality=50))  # an existing pipeline: no new encode
+    with pytest.raises(Busy):
+        hub.acquire("/cam", options(quality=60))
+    hub.close()

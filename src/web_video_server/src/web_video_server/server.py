@@ -94,7 +94,7 @@ class ServerConfig:
     def __init__(self, snapshot_timeout_s=5.0, send_timeout_s=15.0, max_unsent_bytes=32768,
                  header_timeout_s=10.0, max_body_bytes=65536, max_header_bytes=16384,
                  max_connections=1024, max_clients=64, workers=8, topic_poll_s=0.25,
-                 title="web_video_server", access_token=None, token_hint=""):
+                 title="web_video_server", access_token=None, token_hint="", require_token=None):
         self.snapshot_timeout_s = snapshot_timeout_s
         self.send_timeout_s = send_timeout_s
         self.max_unsent_bytes = max_unsent_bytes
@@ -108,6 +108,8 @@ class ServerConfig:
         self.title = title
         self.access_token = access_token  # needed for POSTs of changes_state routes off loopback
         self.token_hint = token_hint  # where an operator finds the token (for the 403 text)
+        # None: a token is needed when bound to an address other than loopback; True/False force it.
+        self.require_token = require_token
 
 
 def _page(title, body):
@@ -250,7 +252,8 @@ class VideoServerApp:
             raise
         sock.setblocking(False)
         self._listen = sock
-        self.token_required = not is_loopback(address)
+        self.token_required = (not is_loopback(address) if self.config.require_token is None
+                               else bool(self.config.require_token))
         self._sel = selectors.DefaultSelector()
         self._wake_r, self._wake_w = socket.socketpair()
         self._wake_r.setblocking(False)
