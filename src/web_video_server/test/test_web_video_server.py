@@ -4,7 +4,9 @@
 The node comes from launch/web_video_server.launch (port 0 = a free port, 127.0.0.1). This test
 node publishes a known test pattern and checks, through real HTTP and a headless Chromium:
 the index lists the topic, /snapshot is a decodable JPEG of the right size (and of width/height),
-mono8 masks stream, unknown paths/types are 404, /stream_viewer shows the picture in Chromium,
+mono8 masks stream, unknown paths/types are 404 (a wrong type without subscribing),
+/stream_viewer shows the picture in Chromium, png and ros_compressed streams decode in Chromium,
+a JPEG viewer at the compressed companion's quality gets its bytes unchanged,
 a client that connects before the topic exists gets frames within 1 s of the first publish, and
 the topic is unsubscribed once nobody watches.
 """
@@ -19,6 +21,7 @@ import threading
 import time
 import unittest
 import urllib.error
+import urllib.parse
 import urllib.request
 import xmlrpc.client
 
@@ -27,7 +30,7 @@ import numpy as np
 import rosgraph
 import rospy
 import rostest
-from sensor_msgs.msg import Image
+from sensor_msgs.msg import CompressedImage, Image
 
 from morbot_common.image_codec import array_to_image
 from morbot_common.testing import artifacts_dir, quadrant_pattern
@@ -69,6 +72,28 @@ class Publisher:
         self.pub.unregister()
 
 
+class CompressedPublisher(Publisher):
+    """The image_transport companion topic: JPEG (quality 90) of a fixed frame."""
+
+    def __init__(self, topic, frame, rate_hz):
+        ok, buf = cv2.imencode(".jpg", frame, [int(cv2.IMWRITE_JPEG_QUALITY), 90])
+        self.data = buf.tobytes()
+        self.pub = rospy.Publisher(topic, CompressedImage, queue_size=1)
+        self.period_s = 1.0 / rate_hz
+        self.first_publish_s = None
+        self.count = 0
+        self.stop_event = threading.Event()
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        while not self.stop_event.is_set() and not rospy.is_shutdown():
+            msg = CompressedImage(format="bgr8; jpeg compressed bgr8", data=self.data)
+            msg.header.stamp = rospy.Time.now()
+            self.pub.publish(msg)
+            self.stop_event.wait(self.period_s)
+
+
 class TestWebVideoServer(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -82,12 +107,14 @@ class TestWebVideoServer(unittest.TestCase):
         mask = np.zeros((H, W), np.uint8)
         mask[:, W // 2:] = 255
         cls.mask_pub = Publisher("/wvs_test/mask", mask, 5.0)
+        cls.jpeg_pub = CompressedPublisher("/wvs_test/pattern/compressed", quadrant_pattern(W, H), 15.0)
         time.sleep(1.0)  # let the master list the topics
 
     @classmethod
     def tearDownClass(cls):
         cls.pattern_pub.stop()
         cls.mask_pub.stop()
+        cls.jpeg_pub.stop()
 
     def get(self, path, timeout_s=10.0):
         try:
@@ -95,6 +122,11 @@ class TestWebVideoServer(unittest.TestCase):
                 return r.status, r.headers, r.read()
         except urllib.error.HTTPError as err:
             return err.code, err.headers, err.read()
+
+    def subscribed_topics(self):
+        master = xmlrpc.client.ServerProxy(rosgraph.get_master_uri())
+        _, _, state = master.getSystemState("/test")
+        return [t for t, nodes in state[1] if "/web_video_server" in nodes]
 
     def test_index_lists_the_image_topics(self):
         status, headers, body = self.get("/")
@@ -132,19 +164,20 @@ class TestWebVideoServer(unittest.TestCase):
         status, _, body = self.get("/stream?topic=/rosout")
         self.assertEqual(status, 404)
         self.assertIn(b"rosgraph_msgs/Log, not a sensor_msgs/Image", body)
+        self.assertNotIn("/rosout", self.subscribed_topics(), "no subscription for a wrong type")
 
-    def test_stream_viewer_shows_the_picture_in_headless_chromium(self):
+    def screenshot(self, url, name, size="640,480"):
+        """Headless Chromium's screenshot of url (BGR array), saved as artifacts/.../name."""
         chromium = shutil.which("chromium") or "/usr/bin/chromium"
         self.assertTrue(os.path.exists(chromium), "Debian chromium is in tools/apt-packages.txt")
         profile = tempfile.mkdtemp(prefix="wvs_chromium_")
-        shot = os.path.join(artifacts_dir("web_video_server"), "stream_viewer.png")
+        shot = os.path.join(artifacts_dir("web_video_server"), name)
         if os.path.exists(shot):
             os.remove(shot)
         cmd = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                "--no-first-run", "--disable-background-networking", "--disable-component-update",
-               "--disable-sync", "--user-data-dir=" + profile, "--window-size=640,480",
-               "--virtual-time-budget=4000", "--screenshot=" + shot,
-               self.base + "/stream_viewer?topic=/wvs_test/pattern"]
+               "--disable-sync", "--user-data-dir=" + profile, "--window-size=" + size,
+               "--virtual-time-budget=4000", "--screenshot=" + shot, url]
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                 start_new_session=True)
         try:
@@ -160,13 +193,15 @@ class TestWebVideoServer(unittest.TestCase):
                 time.sleep(0.5)
             shutil.rmtree(profile, ignore_errors=True)
         self.assertTrue(os.path.exists(shot), "chromium wrote no screenshot")
-        img = cv2.imread(shot)
+        return cv2.imread(shot)
+
+    def assert_quadrants(self, img, label):
         centres = {}
         for name, colour in (("red", (0, 0, 255)), ("green", (0, 255, 0)),
                              ("blue", (255, 0, 0)), ("white", (255, 255, 255))):
             ys, xs = np.nonzero(np.abs(img.astype(int) - colour).max(axis=2) <= 12)
             quarter_px = (W // 2) * (H // 2)
-            print("screenshot: %s %d px (a quarter of the image is %d px)" % (name, len(xs), quarter_px))
+            print("screenshot %s: %s %d px (a quarter of the image is %d px)" % (label, name, len(xs), quarter_px))
             self.assertGreater(len(xs), 0.85 * quarter_px, "%s quadrant missing from the page" % name)
             self.assertLess(len(xs), 1.15 * quarter_px, name)
             centres[name] = (xs.mean(), ys.mean())
@@ -174,6 +209,28 @@ class TestWebVideoServer(unittest.TestCase):
         self.assertLess(centres["red"][0] + 100, centres["green"][0])
         self.assertLess(centres["red"][1] + 80, centres["blue"][1])
         self.assertLess(centres["blue"][0] + 100, centres["white"][0])
+
+    def test_stream_viewer_shows_the_picture_in_headless_chromium(self):
+        img = self.screenshot(self.base + "/stream_viewer?topic=/wvs_test/pattern", "stream_viewer.png")
+        self.assert_quadrants(img, "mjpeg")
+
+    def test_png_and_ros_compressed_streams_decode_in_headless_chromium(self):
+        # A PNG stream of the raw topic, and the JPEGs of its compressed companion passed on
+        # unchanged, each in the server's own viewer page (a page of another origin may not load
+        # images from a loopback server in Chromium).
+        for kind in ("png", "ros_compressed"):
+            img = self.screenshot(self.base + "/stream_viewer?topic=/wvs_test/pattern&type=" + kind,
+                                  "stream_viewer_%s.png" % kind)
+            self.assert_quadrants(img, kind)
+
+    def test_a_jpeg_viewer_of_the_source_quality_gets_the_compressed_topics_bytes(self):
+        status, headers, body = self.get("/snapshot?topic=/wvs_test/pattern&quality=90")
+        self.assertEqual((status, headers["Content-Type"]), (200, "image/jpeg"))
+        self.assertEqual(body, self.jpeg_pub.data, "passed on unchanged, not re-encoded")
+        status, _, body = self.get("/snapshot?topic=/wvs_test/pattern&quality=50")
+        self.assertEqual(status, 200)
+        self.assertNotEqual(body, self.jpeg_pub.data)
+        self.assertEqual(decode(body).shape, (H, W, 3))
 
     def test_a_client_connected_before_the_topic_exists_gets_frames_within_1s(self):
         topic = "/wvs_test/late_%d" % os.getpid()
