@@ -360,6 +360,8 @@ class TopicFeed:
         self.hub = hub
         self.streams = {}  # options.key -> FrameStream
         self.handle = None
+        self.subscribing = False  # a subscribe call is under way (outside the hub's lock)
+        self.dropped = False
         self.last_msg = None
         self.unused_since = None
         self.worker = NewestOnlyWorker(self._process, name="encode %s" % topic,
@@ -425,24 +427,27 @@ class StreamHub:
 
     def acquire(self, topic, options, kind="raw"):
         """Registers a client; returns its FrameStream (call release(stream) when it leaves).
-        Raises Busy when a new stream would exceed max_pipelines."""
+        Raises Busy when a new stream would exceed max_pipelines. Subscribing (a call to the
+        master) happens outside the hub's lock, so other topics' frames never wait for it."""
         with self._lock:
-            self._reap_locked()
+            dropped = self._reap_locked()
             feed = self._feeds.get(topic)
+            if feed is not None and feed.kind != kind:  # the same name with another kind
+                self._detach_locked(topic, feed)
+                dropped.append(feed)
+                feed = None
             stream = feed.streams.get(options.key) if feed is not None else None
             if stream is None:
                 pipelines = sum(len(f.streams) for f in self._feeds.values())
                 if pipelines >= self.max_pipelines:
+                    self._finish_drops(dropped)
                     raise Busy("%d different streams are being encoded (the cap); ask for one "
                                "that is already shown (same size/quality) or try later" % pipelines)
-            if feed is None or feed.kind != kind:
-                if feed is not None:  # the same name with another kind: start afresh
-                    self._drop_feed_locked(topic, feed)
+            if feed is None:
                 feed = TopicFeed(topic, kind, self)
                 self._feeds[topic] = feed
-            if feed.handle is None:
-                feed.handle = self._subscribe(topic, kind, feed.on_message)
-                self.subscriptions += 1
+            must_subscribe = feed.handle is None and not feed.subscribing
+            feed.subscribing = feed.subscribing or must_subscribe
             feed.unused_since = None
             new = stream is None
             if new:
@@ -450,6 +455,23 @@ class StreamHub:
                 feed.streams[options.key] = stream
             stream.clients += 1
             last = feed.last_msg
+        self._finish_drops(dropped)
+        if must_subscribe:
+            try:
+                handle = self._subscribe(topic, kind, feed.on_message)
+            except Exception:
+                with self._lock:
+                    feed.subscribing = False
+                self.release(stream)
+                raise
+            with self._lock:
+                feed.subscribing = False
+                keep = not feed.dropped
+                if keep:
+                    feed.handle = handle
+                    self.subscriptions += 1
+            if not keep:  # every client left (and linger passed) while we subscribed
+                self._unsubscribe(handle)
         if new and last is not None:
             # A new stream starts from the newest frame already received, not the next one.
             feed.worker.submit(last)
@@ -474,20 +496,32 @@ class StreamHub:
     def reap(self):
         """Unsubscribes topics unused for linger_s; call now and then (the server does, 1 Hz)."""
         with self._lock:
-            self._reap_locked()
+            dropped = self._reap_locked()
+        self._finish_drops(dropped)
 
-    def _drop_feed_locked(self, topic, feed):
-        if feed.handle is not None:
-            self._unsubscribe(feed.handle)
-            feed.handle = None
-        feed.worker.stop(timeout=0.5)
+    def _detach_locked(self, topic, feed):
+        feed.dropped = True
         del self._feeds[topic]
+
+    def _finish_drops(self, feeds):
+        """Unsubscribes and stops dropped feeds, outside the lock (unsubscribing calls the master)."""
+        for feed in feeds:
+            handle, feed.handle = feed.handle, None
+            if handle is not None:
+                self._unsubscribe(handle)
+            feed.worker.stop(timeout=0.5)
+            for stream in feed.streams.values():
+                stream.wake()
 
     def _reap_locked(self):
         now = time.monotonic()
+        dropped = []
         for topic, feed in list(self._feeds.items()):
-            if feed.unused_since is not None and now - feed.unused_since >= self.linger_s:
-                self._drop_feed_locked(topic, feed)
+            if feed.unused_since is not None and now - feed.unused_since >= self.linger_s \
+                    and not feed.subscribing:
+                self._detach_locked(topic, feed)
+                dropped.append(feed)
+        return dropped
 
     def subscribed_topics(self):
         with self._lock:
@@ -500,10 +534,7 @@ class StreamHub:
     def close(self):
         with self._lock:
             feeds = list(self._feeds.values())
+            for feed in feeds:
+                feed.dropped = True
             self._feeds.clear()
-        for feed in feeds:
-            if feed.handle is not None:
-                self._unsubscribe(feed.handle)
-            feed.worker.stop(timeout=0.5)
-            for stream in feed.streams.values():
-                stream.wake()
+        self._finish_drops(feeds)
