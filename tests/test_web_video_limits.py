@@ -81,10 +81,15 @@ def wait_until(predicate, timeout_s):
     return predicate()
 
 
-def thread_cpu_s(native_id):
-    """CPU seconds (user + system) of one thread of this process, from /proc."""
-    with open("/proc/self/task/%d/stat" % native_id) as f:
-        fields = f.read().rsplit(")", 1)[1].split()
+def thread_cpu_s(native_id, stat_fd=None):
+    """CPU seconds (user + system) of one thread of this process, from /proc (stat_fd: that
+    thread's stat file opened beforehand, for when no descriptor may be opened)."""
+    if stat_fd is None:
+        with open("/proc/self/task/%d/stat" % native_id, "rb") as f:
+            raw = f.read()
+    else:
+        raw = os.pread(stat_fd, 4096, 0)
+    fields = raw.decode().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / float(os.sysconf("SC_CLK_TCK"))
 
 
@@ -202,6 +207,45 @@ def test_a_viewer_reset_with_frames_queued_is_dropped_within_1s_and_the_topic_un
         app.stop()
 
 
+def test_out_of_file_descriptors_the_server_backs_off_without_spinning_and_recovers():
+    import resource
+
+    app = make_server()
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    clients = []
+    try:
+        loop_tid = [t.native_id for t in threading.enumerate() if t.name == "http-loop"][0]
+        stat_fd = os.open("/proc/self/task/%d/stat" % loop_tid, os.O_RDONLY)
+        open_fds = len(os.listdir("/proc/self/fd"))
+        resource.setrlimit(resource.RLIMIT_NOFILE, (open_fds + 40, hard))
+        for _ in range(60):  # more than the server can accept: EMFILE in accept()
+            try:
+                clients.append(socket.create_connection(("127.0.0.1", app.port), timeout=2.0))
+            except OSError:
+                break
+        cpu0, t0 = thread_cpu_s(loop_tid, stat_fd), time.monotonic()
+        time.sleep(1.5)
+        loop_cpu = (thread_cpu_s(loop_tid, stat_fd) - cpu0) / (time.monotonic() - t0)
+        os.close(stat_fd)
+        errors = app.accept_errors
+        for c in clients:
+            c.close()
+        clients = []
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
+        time.sleep(2.5)  # the backoff (at most 2 s) ends; the backlog is accepted
+        status = http(app, "/")[0]
+        print("EMFILE: %d accept errors, loop thread %.3f CPU-s/s while out of descriptors, then "
+              "status %d" % (errors, loop_cpu, status))
+        assert errors >= 1, "the descriptor limit was never reached"
+        assert loop_cpu < 0.2
+        assert status == 200
+    finally:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
+        for c in clients:
+            c.close()
+        app.stop()
+
+
 def test_oversized_or_malformed_requests_and_caps_get_clear_errors():
     app = make_server(max_clients=2, max_pipelines=2, max_body_bytes=65536)
     try:
@@ -291,3 +335,34 @@ def test_the_index_groups_every_robots_streams_by_namespace():
 
 if __name__ == "__main__":
     pytest.main([__file__, "-v", "-s"])
+
+
+def test_wake_ups_from_many_threads_never_leave_the_loop_deaf():
+    """Frames are announced to the loop from encoding threads; a lost wake-up would leave the
+    loop running only on its 0.25 s timeout (4 fps for every viewer)."""
+    app = make_server()
+    try:
+        stop = threading.Event()
+
+        def storm():
+            while not stop.is_set():
+                app._wake()
+        threads = [threading.Thread(target=storm, daemon=True) for _ in range(4)]
+        for t in threads:
+            t.start()
+        time.sleep(1.5)
+        stop.set()
+        for t in threads:
+            t.join()
+        delays = []
+        for _ in range(20):
+            done = threading.Event()
+            t0 = time.monotonic()
+            app.thread_safe(done.set)
+            assert done.wait(1.0)
+            delays.append(time.monotonic() - t0)
+            time.sleep(0.01)
+        print("loop answers a wake-up after a storm in max %.3f s" % max(delays))
+        assert max(delays) < 0.1
+    finally:
+        app.stop()

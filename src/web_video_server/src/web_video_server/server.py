@@ -345,7 +345,11 @@ class VideoServerApp:
                 ready, self._ready = self._ready, set()
             for conn in ready | set(self._draining):
                 if not conn.closed:
-                    self._pump(conn)
+                    try:
+                        self._pump(conn)
+                    except Exception as exc:
+                        self.log("warn", "stream to %s failed: %r" % (conn.addr[0], exc))
+                        self._close(conn)
             self._housekeeping(time.monotonic())
         for conn in list(self._conns.values()):
             self._close(conn)
@@ -357,13 +361,16 @@ class VideoServerApp:
         self._sel.close()
 
     def _drain_wake(self):
-        with self._ready_lock:
-            self._wake_pending = False
+        # Read first, then allow the next wake-up byte: the other order could swallow a byte
+        # written in between and leave _wake_pending set for good (the loop would then only run
+        # on its timeouts). What a wake-up announces is handled later in this same iteration.
         try:
             while self._wake_r.recv(4096):
                 pass
         except (BlockingIOError, InterruptedError):
             pass
+        with self._ready_lock:
+            self._wake_pending = False
 
     def _accept(self):
         for _ in range(64):
