@@ -12,7 +12,8 @@ raw-only on `/bench/raw_only`. Viewers ask for `type=mjpeg&quality=80`:
   baseline    /bench/image_raw  -> one decode + encode per frame per viewer
 For 1, 2, 4, 8 viewers (phases interleaved, twice, so machine load hits all alike) it prints
 each server's CPU (user+system s/s, psutil), its thread count, fps per viewer and the latency of
-the frames (arrival - header stamp) p50/p95. Then RSS under a deliberately slow viewer.
+the frames (arrival - header stamp) p50/p95. Then bytes/s of type=vp8 against MJPEG, and RSS
+under a deliberately slow viewer.
 Goals: ours <= 0.077 cores at 1 viewer and <= 0.3 x 0.451 = 0.135 at 8 (the C++ reference's
 figures on this kind of machine), slow viewer: RSS grows < 5 MB.
 Usage: bench_web_video_server.py [--phase-s 6] [--reps 2] [--slow-s 20]. Exit 1 on a missed goal.
@@ -283,6 +284,17 @@ def main():
                   "| %.1f / %.1f | %d / %d |"
                   % (n, o[0], r_[0], b[0], o[0] / b[0], o[0] / ref, o[1], o[2], r_[1], r_[2], b[1], b[2],
                      o[3], b[3], o[4], b[4]))
+        print(flush=True)
+
+        # VP8 (WebM) against MJPEG: bytes/s per viewer and server CPU, same topic and size.
+        vp8 = {}
+        for n in (1, 8):
+            vp8[n] = phase("ours vp8", ours_port, "/stream?topic=/bench/raw_only&type=vp8", sp, n)
+        mjpeg_bps = float(np.mean([r["bps"] for r in results[("ours raw", 1)]]))
+        for n in (1, 8):
+            print("vp8 (1 Mbit/s target), %d viewer(s): %.0f kB/s per viewer (MJPEG quality 80: %.0f kB/s, "
+                  "%.1fx less), server CPU %.3f s/s" % (n, vp8[n]["bps"] / 1000.0, mjpeg_bps / 1000.0,
+                                                      mjpeg_bps / max(1.0, vp8[n]["bps"]), vp8[n]["cpu"]))
         print(flush=True)
 
         # Slow viewer: ~150 kB/s with a small receive window, of the raw-only topic (encoded here).

@@ -116,7 +116,7 @@ def test_index_lists_the_image_topics_with_escaped_names_and_links(server):
 
 def test_unknown_paths_and_stream_types_are_404_and_bad_values_400(server):
     assert get(server, "/nothing_here")[0] == 404
-    assert get(server, "/stream?topic=/cam&type=vp8")[0] == 404
+    assert get(server, "/stream?topic=/cam&type=vp9")[0] == 404
     assert get(server, "/stream_viewer?topic=/cam&type=h264")[0] == 404
     assert get(server, "/stream?topic=/cam&quality=best")[0] == 400
     status, _, body = get(server, "/snapshot")
@@ -215,3 +215,38 @@ def test_a_viewer_that_leaves_a_silent_topic_is_noticed_and_the_topic_dropped(se
         time.sleep(0.05)
     # Gone within keepalive (1 s) + linger (0.5 s) + reaper period (1 s), not held forever.
     assert server.hub.client_count() == 0 and server.hub.subscribed_topics() == []
+
+
+def test_vp8_is_a_live_webm_that_decodes_from_the_first_byte_of_any_viewer(server):
+    import io
+
+    import av
+
+    stop = threading.Event()
+    pub = threading.Thread(target=publish_every, args=(server, "/cam", lambda i: quadrant_pattern(160, 120), 1 / 30.0, stop))
+    pub.start()
+    try:
+        blobs = []
+        for late_s in (0.0, 0.7):  # a second viewer joins the running stream later
+            time.sleep(late_s)
+            s = socket.create_connection(("127.0.0.1", server.port), timeout=5)
+            s.sendall(b"GET /stream?topic=/cam&type=vp8&bitrate=300000 HTTP/1.0\r\n\r\n")
+            data, t_end = b"", time.monotonic() + 1.5
+            while time.monotonic() < t_end:
+                data += s.recv(65536)
+            s.close()
+            blobs.append(data)
+    finally:
+        stop.set()
+        pub.join()
+    for data in blobs:
+        head, body = data.split(b"\r\n\r\n", 1)
+        assert b"Content-Type: video/webm" in head
+        frames = list(av.open(io.BytesIO(body), format="webm").decode(video=0))
+        img = frames[-1].to_ndarray(format="bgr24")
+        print("vp8: %d frames decoded, %d bytes in 1.5 s" % (len(frames), len(body)))
+        assert len(frames) >= 20 and img.shape == (120, 160, 3)
+        for (y, x), colour in (((30, 40), (0, 0, 255)), ((30, 120), (0, 255, 0)),
+                               ((90, 40), (255, 0, 0)), ((90, 120), (255, 255, 255))):
+            assert np.abs(img[y, x].astype(int) - colour).max() < 30
+    assert server.hub.encodes > 0

@@ -159,7 +159,7 @@ class TestWebVideoServer(unittest.TestCase):
 
     def test_unknown_paths_and_types_are_404(self):
         self.assertEqual(self.get("/no/such/page")[0], 404)
-        self.assertEqual(self.get("/stream?topic=/wvs_test/pattern&type=vp8")[0], 404)
+        self.assertEqual(self.get("/stream?topic=/wvs_test/pattern&type=vp9")[0], 404)
         self.assertEqual(self.get("/stream_viewer?topic=/wvs_test/pattern&type=h264")[0], 404)
         status, _, body = self.get("/stream?topic=/rosout")
         self.assertEqual(status, 404)

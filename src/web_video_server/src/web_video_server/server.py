@@ -38,7 +38,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from urllib.parse import parse_qs, quote, urlencode, urlsplit
 
-from . import routes
+from . import routes, webm
 from .streams import BadRequest, Busy, NotAnImage, StreamOptions, choose_source
 
 BOUNDARY = "boundarydonotcross"
@@ -175,7 +175,7 @@ class Connection:
 
     __slots__ = ("sock", "addr", "buf", "deadline", "state", "request", "stream", "out",
                  "last_seq", "last_progress", "queued", "options", "topic", "want_write",
-                 "closed", "accepted", "listener")
+                 "closed", "accepted", "listener", "video_t0", "decodable")
 
     def __init__(self, sock, addr, deadline):
         self.sock, self.addr, self.deadline = sock, addr, deadline
@@ -193,6 +193,8 @@ class Connection:
         self.closed = False
         self.accepted = time.monotonic()
         self.listener = None
+        self.video_t0 = None  # vp8: stamp of the viewer's first frame (its WebM header is sent)
+        self.decodable = False  # vp8: the viewer has had every frame since its last keyframe
 
 
 class VideoServerApp:
@@ -669,15 +671,22 @@ class VideoServerApp:
         self._send(conn, 200, "text/html; charset=utf-8", _page(self.config.title, body))
 
     def _viewer(self, conn, request):
-        topic, _ = self._options(request)
+        topic, options = self._options(request)
         self._check_type(topic)
         params = {"topic": topic}
         for name in ("type", "quality", "width", "height", "invert"):
             if name in request.query:
                 params[name] = request.query[name][0]
+        for name in ("bitrate",):
+            if name in request.query:
+                params[name] = request.query[name][0]
         src = "/stream?" + urlencode(params, quote_via=quote, safe="/")
-        body = '<h1>%s</h1><img src="%s" alt="%s">' % (
-            html.escape(topic), html.escape(src), html.escape(topic))
+        if options.kind == "vp8":
+            body = '<h1>%s</h1><video src="%s" autoplay muted playsinline></video>' % (
+                html.escape(topic), html.escape(src))
+        else:
+            body = '<h1>%s</h1><img src="%s" alt="%s">' % (
+                html.escape(topic), html.escape(src), html.escape(topic))
         self._send(conn, 200, "text/html; charset=utf-8", _page(topic, body))
 
     def _check_type(self, topic):
@@ -688,6 +697,8 @@ class VideoServerApp:
 
     def _snapshot(self, conn, request):
         topic, options = self._options(request)
+        if options.kind == "vp8":
+            options.kind = "mjpeg"  # a snapshot is one picture
         deadline = time.monotonic() + self.config.snapshot_timeout_s
         source = choose_source(topic, options, self.topic_types())
         while source is None and time.monotonic() < deadline and not self.stopping.is_set():
@@ -715,7 +726,7 @@ class VideoServerApp:
         stream = None
         if source is not None:
             stream = self.hub.acquire(source[0], options, source[1])  # Busy: 503
-        head = _stream_head(request.method == "HEAD")
+        head = _stream_head(request.method == "HEAD", options.kind == "vp8")
         try:
             conn.sock.sendall(head)
         except OSError:
@@ -807,7 +818,7 @@ class VideoServerApp:
             stream = conn.stream
             if stream is None:
                 return
-            frame, seq, stamp_s, content_type = stream.newest()
+            frame, seq, stamp_s, content_type, key = stream.newest()
             if frame is None or seq <= conn.last_seq:
                 self._draining.discard(conn)
                 return
@@ -820,6 +831,22 @@ class VideoServerApp:
                     self._draining.add(conn)  # checked again in a few ms
                     return
             self._draining.discard(conn)
+            if conn.options.kind == "vp8":
+                if not key and (not conn.decodable or seq != conn.last_seq + 1):
+                    # This frame needs the ones before it: skip to the next keyframe.
+                    conn.decodable = False
+                    conn.last_seq = seq
+                    stream.request_keyframe()
+                    continue
+                prefix = b""
+                if conn.video_t0 is None:
+                    conn.video_t0 = stamp_s
+                    prefix = webm.header(*stream.video_size)
+                conn.decodable = True
+                conn.out = memoryview(prefix + webm.cluster(1000.0 * (stamp_s - conn.video_t0), frame, key))
+                conn.last_seq = seq
+                self.frames_sent += 1
+                continue
             header = ("Content-Type: %s\r\nContent-Length: %d\r\nX-Timestamp: %.6f\r\n\r\n"
                       % (content_type, len(frame), stamp_s)).encode("ascii")
             # The trailing boundary tells the browser at once that the frame is complete.
@@ -853,7 +880,11 @@ class _Listener:
         app._wake()
 
 
-def _stream_head(head_only=False):
+def _stream_head(head_only=False, video=False):
+    if video:  # one live WebM file, no multipart
+        return ("HTTP/1.0 200 OK\r\nServer: web_video_server\r\nContent-Type: %s\r\n"
+                "Cache-Control: no-cache, no-store, must-revalidate, max-age=0\r\n"
+                "Connection: close\r\n\r\n" % webm.CONTENT_TYPE).encode("ascii")
     return ("HTTP/1.0 200 OK\r\nServer: web_video_server\r\n"
             "Content-Type: multipart/x-mixed-replace;boundary=%s\r\n"
             "Cache-Control: no-cache, no-store, must-revalidate, pre-check=0, post-check=0, max-age=0\r\n"

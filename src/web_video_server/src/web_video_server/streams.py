@@ -25,8 +25,10 @@ import numpy as np
 from morbot_common.frame_worker import NewestOnlyWorker
 from morbot_common.image_codec import BadImage, image_to_bgr
 
+from . import webm
+
 MAX_OUTPUT_SIDE_PX = 4096
-STREAM_TYPES = ("mjpeg", "png", "ros_compressed")
+STREAM_TYPES = ("mjpeg", "png", "ros_compressed", "vp8")
 RAW_TYPE = "sensor_msgs/Image"
 COMPRESSED_TYPE = "sensor_msgs/CompressedImage"
 IMAGE_TYPES = (RAW_TYPE, COMPRESSED_TYPE)
@@ -138,11 +140,12 @@ class StreamOptions:
     JPEG that exists already is passed on at its own quality).
     """
 
-    __slots__ = ("kind", "quality", "width", "height", "invert", "quality_given")
+    __slots__ = ("kind", "quality", "width", "height", "invert", "quality_given", "bitrate")
 
     def __init__(self, quality=95, width=-1, height=-1, invert=False, kind="mjpeg",
-                 quality_given=True):
+                 quality_given=True, bitrate=1000000):
         self.kind = kind
+        self.bitrate = int(bitrate)  # bits/s, vp8 only
         self.quality = int(quality)
         self.width = int(width) if int(width) > 0 else -1
         self.height = int(height) if int(height) > 0 else -1
@@ -151,11 +154,12 @@ class StreamOptions:
 
     @property
     def key(self):
-        return (self.kind, self.quality, self.quality_given, self.width, self.height, self.invert)
+        return (self.kind, self.quality, self.quality_given, self.width, self.height, self.invert,
+                self.bitrate if self.kind == "vp8" else 0)
 
     @property
     def content_type(self):
-        return "image/png" if self.kind == "png" else "image/jpeg"
+        return {"png": "image/png", "vp8": webm.CONTENT_TYPE}.get(self.kind, "image/jpeg")
 
     @property
     def wants_source_jpeg(self):
@@ -178,9 +182,11 @@ class StreamOptions:
             return value
 
         kind = (query.get("type") or ["mjpeg"])[0].strip().lower() or "mjpeg"
-        if kind not in STREAM_TYPES:
-            raise NotAnImage("unsupported stream type %r (this server streams %s)"
-                             % (kind, ", ".join(STREAM_TYPES)))
+        served = [t for t in STREAM_TYPES if t != "vp8" or webm.HAVE_AV]
+        if kind not in served:
+            raise NotAnImage("unsupported stream type %r (this server streams %s%s)"
+                             % (kind, ", ".join(served), "" if webm.HAVE_AV else
+                                "; vp8 needs the Python package av"))
         quality = integer("quality", -1, 1, 100)
         quality_given = quality != -1
         if not quality_given:
@@ -188,7 +194,10 @@ class StreamOptions:
         width = integer("width", -1, 0, MAX_OUTPUT_SIDE_PX)
         height = integer("height", -1, 0, MAX_OUTPUT_SIDE_PX)
         invert = "invert" in query and query["invert"][0].strip().lower() not in _FALSE_WORDS
-        return cls(quality, width, height, invert, kind, quality_given)
+        bitrate = integer("bitrate", 1000000, 10000, 20000000)
+        if bitrate == -1:
+            bitrate = 1000000
+        return cls(quality, width, height, invert, kind, quality_given, bitrate)
 
 
 def output_size(options, w, h):
@@ -196,6 +205,22 @@ def output_size(options, w, h):
     out_w = min(options.width, w) if options.width > 0 else w
     out_h = min(options.height, h) if options.height > 0 else h
     return out_w, out_h
+
+
+def transform(bgr, options, even=False):
+    """BGR uint8 rotated (invert) and resized per options (no upscaling); even: both sides even
+    (video encoders want that)."""
+    import cv2
+
+    img = bgr[::-1, ::-1] if options.invert else bgr
+    h, w = img.shape[:2]
+    out_w, out_h = output_size(options, w, h)
+    if even:
+        out_w, out_h = max(2, out_w & ~1), max(2, out_h & ~1)
+    if (out_w, out_h) != (w, h):
+        interp = cv2.INTER_AREA if out_w * out_h < w * h else cv2.INTER_LINEAR
+        img = cv2.resize(np.ascontiguousarray(img), (out_w, out_h), interpolation=interp)
+    return np.ascontiguousarray(img)
 
 
 def render_frame(bgr, options):
@@ -300,6 +325,10 @@ class FrameStream:
         self.content_type = options.content_type
         self.stamp_s = 0.0
         self.source_msg = None  # the message the current frame was rendered from
+        self.key = True  # the current frame can be decoded on its own (always, except vp8)
+        self.encoder = None  # vp8: the stream's webm.Vp8Encoder
+        self.video_size = None  # vp8: (width, height) of the encoded frames
+        self.t0_s = None  # vp8: stamp of the first frame (encoder timestamps start there)
         self.listeners = set()
         self._cond = threading.Condition()
 
@@ -307,9 +336,14 @@ class FrameStream:
     def jpeg(self):  # the name older callers use
         return self.frame
 
-    def put(self, frame, stamp_s, content_type=None):
+    def request_keyframe(self):
+        """vp8: the next frame is encoded as a keyframe (a viewer joins or skipped frames)."""
+        if self.encoder is not None:
+            self.encoder.force_key = True
+
+    def put(self, frame, stamp_s, content_type=None, key=True):
         with self._cond:
-            self.frame, self.stamp_s = frame, stamp_s
+            self.frame, self.stamp_s, self.key = frame, stamp_s, key
             if content_type:
                 self.content_type = content_type
             self.seq += 1
@@ -327,9 +361,10 @@ class FrameStream:
             self.listeners.discard(listener)
 
     def newest(self):
-        """(frame, seq, stamp_s, content_type) of the newest frame (frame None before the first)."""
+        """(frame, seq, stamp_s, content_type, key) of the newest frame (frame None before the
+        first)."""
         with self._cond:
-            return self.frame, self.seq, self.stamp_s, self.content_type
+            return self.frame, self.seq, self.stamp_s, self.content_type, self.key
 
     def wait_newer(self, last_seq, timeout_s):
         """Returns (frame, seq, stamp_s) of a frame newer than last_seq, or (None, last_seq, 0)."""
@@ -396,8 +431,20 @@ class TopicFeed:
                     continue
             if bgr is None:  # decoded once per message, shared by every stream key
                 bgr = decode_compressed(msg) if data is not None else image_to_display_bgr(msg)
-            stream.put(render_frame(bgr, stream.options), stamp_s, stream.options.content_type)
+            if stream.options.kind == "vp8":
+                self._encode_vp8(stream, bgr, stamp_s)
+            else:
+                stream.put(render_frame(bgr, stream.options), stamp_s, stream.options.content_type)
             self.hub.encodes += 1
+
+    def _encode_vp8(self, stream, bgr, stamp_s):
+        img = transform(bgr, stream.options, even=True)
+        size = (img.shape[1], img.shape[0])
+        if stream.encoder is None or stream.video_size != size:
+            stream.encoder = webm.Vp8Encoder(size[0], size[1], stream.options.bitrate)
+            stream.video_size, stream.t0_s = size, stamp_s
+        for frame, key in stream.encoder.encode(img, 1000.0 * (stamp_s - stream.t0_s)):
+            stream.put(frame, stamp_s, webm.CONTENT_TYPE, key)
 
 
 class StreamHub:
