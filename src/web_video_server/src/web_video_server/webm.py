@@ -7,14 +7,13 @@ of a stream; each viewer gets its own header and its own timestamps (from its fi
 keyframe), so a viewer can join at any keyframe.
 """
 import fractions
+import importlib.util
 import struct
 
-try:
-    import av
-    HAVE_AV = True
-except ImportError:  # vp8 is then not served (404 with the reason)
-    av = None
-    HAVE_AV = False
+# vp8 is served only where PyAV is installed (else a 404 that says so). It is imported with the
+# first encoder, not here: its libraries cost ~25 MB of RSS that a server without vp8 viewers
+# does not need.
+HAVE_AV = importlib.util.find_spec("av") is not None
 
 CONTENT_TYPE = "video/webm"
 UNKNOWN_SIZE = b"\x01\xff\xff\xff\xff\xff\xff\xff"
@@ -70,6 +69,9 @@ class Vp8Encoder:
     def __init__(self, width, height, bitrate=1000000, gop=30):
         if not HAVE_AV:
             raise RuntimeError("type=vp8 needs the Python package av")
+        import av
+
+        self._av = av
         self.width, self.height = width, height
         ctx = av.CodecContext.create("libvpx", "w")
         ctx.width, ctx.height = width, height
@@ -87,6 +89,7 @@ class Vp8Encoder:
 
     def encode(self, bgr, pts_ms):
         """Returns [(frame bytes, keyframe)] (usually one)."""
+        av = self._av
         frame = av.VideoFrame.from_ndarray(bgr, format="bgr24").reformat(format="yuv420p")
         self.pts = max(self.pts + 1, int(pts_ms))
         frame.pts = self.pts
