@@ -4,6 +4,8 @@
        <include file="$(find camera_publish)/launch/camera_publisher.launch">
          <arg name="camera_type" value="webcam"/>
        </include> -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="camera_type" default="jetbot"/>
   <arg name="width" default="640"/>
   <arg name="height" default="480"/>
@@ -13,6 +15,7 @@
   <arg name="file" default=""/>
   <arg name="url" default=""/>
   <arg name="pipeline" default=""/>
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
   <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher" output="screen">
     <rosparam command="load" file="$(find camera_publish)/config/camera_publisher.yaml"/>
     <param name="camera_type" value="$(arg camera_type)"/>
@@ -25,4 +28,5 @@
     <param name="url" value="$(arg url)"/>
     <param name="pipeline" value="$(arg pipeline)"/>
   </node>
+  </group>
 </launch>

@@ -12,6 +12,7 @@ from std_msgs.msg import Int32MultiArray
 
 from camera_publish.sources import Backoff, CaptureLoop, make_source
 from morbot_common.image_codec import array_to_image
+from morbot_common.names import prefixed_frame, tf_prefix_from_namespace
 from morbot_common.ros_params import get_param
 
 
@@ -22,7 +23,10 @@ class CameraPublisherNode:
         self.height = get_param("~height", 480, int, minimum=0)
         self.fps = get_param("~fps", 30.0, float, minimum=0.1, maximum=1000.0)
         self.flip = get_param("~flip", 0, int, minimum=0, maximum=7)
-        self.frame_id = get_param("~frame_id", "camera", str)
+        # "camera" at the root, "<ns>/camera" under a namespace (~tf_prefix overrides the prefix).
+        self.frame_id = prefixed_frame(
+            get_param("~tf_prefix", tf_prefix_from_namespace(rospy.get_namespace()), str),
+            get_param("~frame_id", "camera", str))
         self.size_period_s = get_param("~image_size_period_s", 1.0, float, minimum=0.0)
         device = rospy.get_param("~device", 0)
         self.stop_event = threading.Event()

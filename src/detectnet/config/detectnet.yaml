@@ -5,7 +5,7 @@ model_path: ""                 # your own NanoDet export instead (.onnx, or Torc
 class_labels_path: ""          # label file, one name per line, line index = class id; "" = data/ssd_coco_labels.txt
 threshold: 0.5                 # minimum confidence 0..1 of a published detection (always applied)
 overlay_flags: "box,labels,conf"  # what the overlay draws: tokens box, labels, conf; or none
-input_topic: /camera/image_raw # camera images in (bgr8, rgb8, bgra8, rgba8, mono8)
+input_topic: camera/image_raw  # camera images in (bgr8, rgb8, bgra8, rgba8, mono8)
 publish_empty: true            # publish an empty Detection2DArray when nothing is seen (false = like the reference: nothing)
 nms_iou: 0.6                   # boxes of one class overlapping more than this IoU (0..1) are merged
 max_detections: 100            # most detections per frame

@@ -32,7 +32,7 @@ class DetectNetNode:
         labels_path = get_param("~class_labels_path", "", str)
         self.threshold = get_param("~threshold", 0.5, float, 0.0, 1.0)
         self.publish_empty = get_param("~publish_empty", True, bool)
-        input_topic = get_param("~input_topic", "/camera/image_raw", str)
+        input_topic = get_param("~input_topic", "camera/image_raw", str)
         flags_text = get_param("~overlay_flags", "box,labels,conf", str)
         self.flags, unknown = parse_overlay_flags(flags_text)
         if unknown:
@@ -60,8 +60,8 @@ class DetectNetNode:
         # Like the reference: labels on the parameter server, VisionInfo pointing at them.
         labels_param = rospy.resolve_name("~class_labels")
         rospy.set_param(labels_param, list(self.labels.names))
-        self.info_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=2)
-        self.overlay_pub = rospy.Publisher("/detections/overlay", Image, queue_size=1)
+        self.info_pub = rospy.Publisher("detections/info", Detection2DArray, queue_size=2)
+        self.overlay_pub = rospy.Publisher("detections/overlay", Image, queue_size=1)
         self.vision_info_pub = rospy.Publisher("~vision_info", VisionInfo, queue_size=1, latch=True)
         info = VisionInfo()
         info.header.stamp = rospy.Time.now()

@@ -43,5 +43,5 @@ vy_sign: 1
 vz_sign: 1
 
 # --- sim ---------------------------------------------------------------------------------------
-sim_cmd_topic: /sim_bot/cmd_vel   # sim_bot listens here (never on /cmd_vel in the scenarios)
+sim_cmd_topic: sim_bot/cmd_vel    # sim_bot listens here (never on /cmd_vel in the scenarios)
 sim_keepalive: 0.1     # re-send the live command every this many s (sim_bot's own timeout)

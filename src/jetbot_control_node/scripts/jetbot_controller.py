@@ -52,7 +52,7 @@ def build_driver(name, limits):
     if name == "serial_lr":
         return SerialLRDriver(port=port, baudrate=baudrate, sides=motor_sides(), log=ros_log)
     if name == "sim":
-        topic = get_param("~sim_cmd_topic", "/sim_bot/cmd_vel", str)
+        topic = get_param("~sim_cmd_topic", "sim_bot/cmd_vel", str)
         pub = rospy.Publisher(topic, Twist, queue_size=1)
 
         def publish(cmd):

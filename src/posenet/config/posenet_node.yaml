@@ -11,4 +11,4 @@ input_dtype: auto               # auto (what the model declares; int32 for Torch
 threads: 2                      # CPU threads of the inference backend
 device: cpu                     # cpu or cuda (falls back to cpu when no GPU is available)
 backend: auto                   # auto (by file extension), onnxruntime or torch
-input_topic: /camera/image_raw  # camera images (bgr8, rgb8, bgra8, rgba8, mono8)
+input_topic: camera/image_raw   # camera images (bgr8, rgb8, bgra8, rgba8, mono8)

@@ -31,7 +31,7 @@ class PoseNetNode:
         model_path = get_param("~model_path", "", str)
         self.threshold = get_param("~threshold", 0.3, float, 0.0, 1.0)
         person_threshold = get_param("~person_threshold", 0.2, float, 0.0, 1.0)
-        input_topic = get_param("~input_topic", "/camera/image_raw", str)
+        input_topic = get_param("~input_topic", "camera/image_raw", str)
         flags_text = get_param("~overlay_flags", DEFAULT_OVERLAY_FLAGS, str)
         self.flags, unknown = parse_overlay_flags(flags_text)
         if unknown:
@@ -63,8 +63,8 @@ class PoseNetNode:
         # Like the reference nodes put their class labels on the parameter server.
         rospy.set_param("~keypoint_names", list(KEYPOINT_NAMES))
 
-        self.info_pub = rospy.Publisher("/pose_estimations/info", Pose2DArray, queue_size=2)
-        self.overlay_pub = rospy.Publisher("/pose_estimations/overlay", Image, queue_size=1)
+        self.info_pub = rospy.Publisher("pose_estimations/info", Pose2DArray, queue_size=2)
+        self.overlay_pub = rospy.Publisher("pose_estimations/overlay", Image, queue_size=1)
         self.camera = CameraFrames("posenet", input_topic, self.on_frame, self.on_bad_frame)
 
     def on_bad_frame(self, msg):

@@ -105,11 +105,11 @@ class SegNetNode:
             rospy.logfatal("segnet: cannot set up the %s method: %s", method, exc)
             raise SystemExit(1)
         self.overlay_alpha = get_param("~overlay_alpha", 0.45, float, 0.0, 1.0)
-        self.positions_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=2)
-        self.overlay_pub = rospy.Publisher("/segnet_estimations/overlay", Image, queue_size=1)
-        self.class_pub = rospy.Publisher("/segnet_estimations/class_mask", Image, queue_size=1)
-        self.colour_pub = rospy.Publisher("/segnet_estimations/color_mask", Image, queue_size=1)
-        self.camera = CameraFrames("segnet", "/camera/image_raw", self.on_frame,
+        self.positions_pub = rospy.Publisher("segnet_estimations/positions", PointCloud, queue_size=2)
+        self.overlay_pub = rospy.Publisher("segnet_estimations/overlay", Image, queue_size=1)
+        self.class_pub = rospy.Publisher("segnet_estimations/class_mask", Image, queue_size=1)
+        self.colour_pub = rospy.Publisher("segnet_estimations/color_mask", Image, queue_size=1)
+        self.camera = CameraFrames("segnet", "camera/image_raw", self.on_frame,
                                    self.on_bad_frame)
 
     def _publish_positions(self, header, centroid_px):

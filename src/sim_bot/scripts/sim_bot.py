@@ -26,6 +26,7 @@ from std_msgs.msg import Int32MultiArray, String
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.names import prefixed_frame, tf_prefix_from_namespace
 from morbot_common.ros_params import get_param
 from sim_bot import geometry
 from sim_bot.kinematics import make_model
@@ -121,25 +122,29 @@ class SimBotNode:
                       "odom": get_param("~odom_rate", 50.0, float, 0.0, 500.0),
                       "state": get_param("~state_rate", 20.0, float, 0.0, 200.0)}
         self.plot_path = get_param("~plot", "", str)
-        self.frame_id = get_param("~camera_frame", "camera", str)
+        # tf frames: plain at the root, "<ns>/base_link" etc. under a namespace (~tf_prefix overrides).
+        self.tf_prefix = get_param("~tf_prefix", tf_prefix_from_namespace(rospy.get_namespace()), str)
+        self.frames = {name: prefixed_frame(self.tf_prefix, name)
+                       for name in ("base_link", "odom", "laser", "world")}
+        self.frame_id = prefixed_frame(self.tf_prefix, get_param("~camera_frame", "camera", str))
 
         self.lock = threading.Lock()
         self._last_key = None
         self._last_image = None
         self._resync = False
-        self.pub_image = rospy.Publisher(get_param("~image_topic", "/camera/image_raw", str),
+        self.pub_image = rospy.Publisher(get_param("~image_topic", "camera/image_raw", str),
                                          Image,
                                          queue_size=1)
-        self.pub_size = rospy.Publisher(get_param("~image_size_topic", "/image_size", str),
+        self.pub_size = rospy.Publisher(get_param("~image_size_topic", "image_size", str),
                                         Int32MultiArray, queue_size=1, latch=True)
-        self.pub_odom = rospy.Publisher("/odom", Odometry, queue_size=5)
-        self.pub_scan = rospy.Publisher("/scan", LaserScan, queue_size=2)
+        self.pub_odom = rospy.Publisher("odom", Odometry, queue_size=5)
+        self.pub_scan = rospy.Publisher("scan", LaserScan, queue_size=2)
         self.pub_state = rospy.Publisher("~state", String, queue_size=5)
         self.pub_gt_robot = rospy.Publisher("~ground_truth/robot", PoseStamped, queue_size=5)
         self.pub_gt_targets = rospy.Publisher("~ground_truth/targets", PoseArray, queue_size=5)
         self.tf = tf2_ros.TransformBroadcaster()
         self._publish_static_tf()
-        cmd_topic = get_param("~cmd_vel_topic", "/cmd_vel", str)
+        cmd_topic = get_param("~cmd_vel_topic", "cmd_vel", str)
         rospy.Subscriber(cmd_topic, Twist, self._on_cmd, queue_size=5, tcp_nodelay=True)
         rospy.Service("~reset", Empty, self._on_reset)
         rospy.Service("~start_motion", Trigger, self._on_start_motion)
@@ -147,7 +152,7 @@ class SimBotNode:
         rospy.loginfo("sim_bot: world %s (%s), robot %s at (%.2f, %.2f, %.1f deg), cmd on %s, "
                       "camera %dx%d hfov %.0f tilt %.0f deg at %.0f Hz", self.world.name,
                       self.world.source, model.name, start[0], start[1], math.degrees(start[2]),
-                      cmd_topic, cam_spec["width_px"], cam_spec["height_px"], cam_spec["hfov_deg"],
+                      rospy.resolve_name(cmd_topic), cam_spec["width_px"], cam_spec["height_px"], cam_spec["hfov_deg"],
                       cam_spec["tilt_deg"], self.rates["camera"])
 
     # --- inputs ---------------------------------------------------------------------------------
@@ -187,8 +192,8 @@ class SimBotNode:
         cam = self.renderer.camera
         laser = TransformStamped()
         laser.header.stamp = rospy.Time.now()
-        laser.header.frame_id = "base_link"
-        laser.child_frame_id = "laser"
+        laser.header.frame_id = self.frames["base_link"]
+        laser.child_frame_id = self.frames["laser"]
         laser.transform.translation.x = self.lidar.mount_forward_m
         laser.transform.translation.z = 0.15
         q = _quat_from_yaw(-self.lidar.front_angle_rad)
@@ -196,7 +201,7 @@ class SimBotNode:
          laser.transform.rotation.w) = q
         camera = TransformStamped()
         camera.header.stamp = laser.header.stamp
-        camera.header.frame_id = "base_link"
+        camera.header.frame_id = self.frames["base_link"]
         camera.child_frame_id = self.frame_id
         camera.transform.translation.x = cam.forward_m
         camera.transform.translation.z = cam.height_m
@@ -244,7 +249,7 @@ class SimBotNode:
         ranges = self.lidar.scan(self.world, pose, circles)
         msg = LaserScan()
         msg.header.stamp = stamp
-        msg.header.frame_id = "laser"
+        msg.header.frame_id = self.frames["laser"]
         msg.angle_min = self.lidar.angle_min_rad
         msg.angle_max = self.lidar.angle_max_rad
         msg.angle_increment = self.lidar.angle_increment_rad
@@ -264,8 +269,8 @@ class SimBotNode:
         q = _quat_from_yaw(oyaw)
         odom = Odometry()
         odom.header.stamp = stamp
-        odom.header.frame_id = "odom"
-        odom.child_frame_id = "base_link"
+        odom.header.frame_id = self.frames["odom"]
+        odom.child_frame_id = self.frames["base_link"]
         odom.pose.pose.position.x, odom.pose.pose.position.y = ox, oy
         (odom.pose.pose.orientation.x, odom.pose.pose.orientation.y,
          odom.pose.pose.orientation.z, odom.pose.pose.orientation.w) = q
@@ -274,7 +279,7 @@ class SimBotNode:
         self.pub_odom.publish(odom)
         tf = TransformStamped()
         tf.header = odom.header
-        tf.child_frame_id = "base_link"
+        tf.child_frame_id = self.frames["base_link"]
         tf.transform.translation.x, tf.transform.translation.y = ox, oy
         (tf.transform.rotation.x, tf.transform.rotation.y, tf.transform.rotation.z,
          tf.transform.rotation.w) = q
@@ -305,7 +310,7 @@ class SimBotNode:
         self.pub_state.publish(String(data=json.dumps(state)))
         gt = PoseStamped()
         gt.header.stamp = stamp
-        gt.header.frame_id = "world"
+        gt.header.frame_id = self.frames["world"]
         gt.pose.position.x, gt.pose.position.y = pose[0], pose[1]
         (gt.pose.orientation.x, gt.pose.orientation.y, gt.pose.orientation.z,
          gt.pose.orientation.w) = _quat_from_yaw(pose[2])

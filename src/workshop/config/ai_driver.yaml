@@ -18,5 +18,5 @@ reacquire_radius_px: 120.0    # px: a box this close to the last target's centre
 memory_s: 1.0                 # s the last target's position is remembered (else the largest box is taken)
 watchdog_period_s: 0.1        # s between checks for a silent detector (zero Twists while it is silent)
 cmd_vel_topic: cmd_vel        # output (relative: /cmd_vel at the root namespace)
-detections_topic: /detections/info
-image_size_topic: /image_size
+detections_topic: detections/info
+image_size_topic: image_size

@@ -41,11 +41,11 @@ low_battery_v: 10.5              # warn below this (3S pack of the ROSMASTER X3)
 led_scale: 1.0                   # 1: ColorRGBA in 0..1; 255 for drivers that want 0..255
 log_throttle_s: 2.0              # repeated warnings of one kind at most this often
 log_dir: ""                      # CSV logs; empty = $ROS_HOME/follow_me_logs (~/.ros/follow_me_logs)
-cmd_vel_topic: /cmd_vel
-led_topic: /led
-scan_topic: /scan
-voltage_topic: /voltage
-odom_topic: /odom                # optional: logged to the CSV for the trajectory plot
+cmd_vel_topic: cmd_vel
+led_topic: led
+scan_topic: scan
+voltage_topic: voltage
+odom_topic: odom                 # optional: logged to the CSV for the trajectory plot
 mqtt_qos: 1
 mqtt_reconnect_min_s: 0.5        # paho retries after a broker loss, doubling up to the max
 mqtt_reconnect_max_s: 2.0

@@ -20,9 +20,9 @@ yaw_rate_per_angular_z: 12.6   # rad/s of yaw for angular.z = 1 (JetBot mixing: 
 camera_hfov_deg: 62.0          # horizontal field of view of the camera (JetBot CSI camera, sim_bot)
 image_width_px: 640            # used until /image_size arrives
 max_compensation_age_s: 2.0    # s; frames older than this (or unstamped) are not compensated
-pose_topic: /pose_estimations/info
-cmd_vel_topic: /cmd_vel
-image_size_topic: /image_size
+pose_topic: pose_estimations/info
+cmd_vel_topic: cmd_vel
+image_size_topic: image_size
 # Between pose messages the node predicts the face x from its own commands (same model as the
 # latency compensation) and stops as soon as the face should be inside the deadzone, instead of
 # holding the command until the next pose. Checked at this rate (Hz; 0 = off).

@@ -36,8 +36,8 @@ collision_warn_probability: 0.5  # ... this likely -> warning in the log
 
 detections_timeout_s: 1.0        # following and no /detections/info this long: "stop" (each second)
 log_throttle_s: 2.0
-detections_topic: /detections/info
-image_size_topic: /image_size
+detections_topic: detections/info
+image_size_topic: image_size
 mqtt_qos: 1
 mqtt_reconnect_min_s: 0.5
 mqtt_reconnect_max_s: 2.0

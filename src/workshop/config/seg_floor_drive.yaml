@@ -10,6 +10,6 @@ angular_gain: 0.9             # angular.z per unit of (W/2 - cx)/W (the original
 max_angular: 1.0              # |angular.z| limit (motor units; the law gives at most 0.45)
 positions_timeout_s: 0.5      # s without a floor estimate (segnet silent) -> stop
 watchdog_period_s: 0.1        # s between those checks
-cmd_vel_topic: /cmd_vel
-positions_topic: /segnet_estimations/positions
-image_size_topic: /image_size
+cmd_vel_topic: cmd_vel
+positions_topic: segnet_estimations/positions
+image_size_topic: image_size

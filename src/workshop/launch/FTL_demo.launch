@@ -7,6 +7,8 @@
        In the simulator: roslaunch workshop FTL_demo.launch sim:=true with_controller:=true
                          rosservice call /sim_bot/start_motion    (the person walks away)
        Watch http://<robot-ip>:8080/stream?topic=/detections/overlay -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
   <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
   <arg name="world" default="room_person_walk"/>  <!-- sim world (sim_bot/worlds/<name>.yaml or a path) -->
@@ -16,11 +18,12 @@
   <arg name="detectnet_config" default="$(find detectnet)/config/detectnet.yaml"/>
   <arg name="threshold" default="0.5"/>           <!-- detectnet's minimum confidence -->
   <arg name="model_path" default=""/>             <!-- your own detector file; empty = the shipped NanoDet -->
-  <arg name="web_video" default="true"/>          <!-- start web_video_server -->
+  <arg name="web_video" default="$(eval robot_ns == '/')"/>  <!-- start web_video_server; default: only at the root (one root server lists every robot) -->
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -29,8 +32,9 @@
   </group>
   <group if="$(arg sim)">
     <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="world" value="$(arg world)"/>
-      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="cmd_vel_topic" value="sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
       <arg name="camera_rate" value="$(arg camera_rate)"/>
       <arg name="plot" value="$(arg plot)"/>
     </include>
@@ -58,5 +62,6 @@
     <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
+  </group>
   </group>
 </launch>

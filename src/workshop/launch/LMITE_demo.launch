@@ -6,6 +6,8 @@
        In the simulator: roslaunch workshop LMITE_demo.launch sim:=true with_controller:=true
                          rosservice call /sim_bot/start_motion    (the person steps sideways)
        Watch http://<robot-ip>:8080/stream?topic=/pose_estimations/overlay -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
   <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
   <arg name="world" default="face_close"/>        <!-- sim world (sim_bot/worlds/<name>.yaml or a path) -->
@@ -13,10 +15,11 @@
   <arg name="config" default="$(find workshop)/config/face_control.yaml"/>
   <arg name="posenet_config" default="$(find posenet)/config/posenet_node.yaml"/>
   <arg name="model_path" default=""/>             <!-- your own pose model; empty = the shipped MoveNet -->
-  <arg name="web_video" default="true"/>          <!-- start web_video_server -->
+  <arg name="web_video" default="$(eval robot_ns == '/')"/>  <!-- start web_video_server; default: only at the root (one root server lists every robot) -->
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -25,8 +28,9 @@
   </group>
   <group if="$(arg sim)">
     <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="world" value="$(arg world)"/>
-      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="cmd_vel_topic" value="sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
       <arg name="plot" value="$(arg plot)"/>
     </include>
   </group>
@@ -51,5 +55,6 @@
     <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
+  </group>
   </group>
 </launch>

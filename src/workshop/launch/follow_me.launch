@@ -7,6 +7,8 @@
        Then activate: the arm gesture (widen/close three times), or
          mosquitto_pub -h 127.0.0.1 -p 1883 -t robot/control -m '{"command": "activate"}'
        Protocol, light bar and CSV logs: src/workshop/docs/follow_me.md -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
   <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera, motors and LiDAR -->
   <arg name="world" default="room_obstacles_walk"/>
@@ -40,11 +42,12 @@
   <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
   <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
   <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
-  <arg name="web_video" default="true"/>
+  <arg name="web_video" default="$(eval robot_ns == '/')"/>  <!-- start web_video_server; default: only at the root (one root server lists every robot) -->
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
   <arg name="camera_rate" default="15"/>          <!-- sim: camera frames per second (the detector manages 4-10 here) -->
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group if="$(arg start_broker)">
     <node pkg="workshop" type="follow_me_broker.py" name="follow_me_broker" output="screen">
@@ -67,14 +70,15 @@
     <node pkg="rplidar_ros" type="rplidarNode" name="rplidar" output="screen">
       <param name="serial_port" value="$(arg lidar_port)"/>
       <param name="serial_baudrate" value="115200"/>
-      <param name="frame_id" value="laser"/>
+      <param name="frame_id" value="$(eval robot_ns.strip('/') + '/laser' if robot_ns != '/' else 'laser')"/>
     </node>
   </group>
   <group if="$(arg sim)">
     <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="world" value="$(arg world)"/>
       <arg name="robot" value="mecanum"/>
-      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="cmd_vel_topic" value="sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
       <arg name="plot" value="$(arg plot)"/>
       <arg name="camera_rate" value="$(arg camera_rate)"/>
     </include>
@@ -89,6 +93,7 @@
 
   <group if="$(arg start_vision)">
     <include file="$(find detectnet)/launch/detectnet.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="threshold" value="$(arg detect_threshold)"/>
     </include>
     <node pkg="workshop" type="follow_me_vision.py" name="follow_me_vision" output="screen">
@@ -123,8 +128,10 @@
   <group if="$(arg with_controller)">
     <!-- the Yahboom board (motors, light bar, battery); axis signs etc. in its config -->
     <include file="$(find jetbot_control_node)/launch/jetbot_controller.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="driver" value="$(eval 'sim' if sim else 'rosmaster')"/>
       <arg name="port" value="$(arg board_port)"/>
     </include>
+  </group>
   </group>
 </launch>

@@ -3,16 +3,19 @@
        On a JetBot:      roslaunch workshop line_follow.launch with_controller:=true
        In the simulator: roslaunch workshop line_follow.launch sim:=true with_controller:=true world:=line_track_red line_color:=red
        Watch http://<robot-ip>:8080/stream?topic=/line_follower/overlay_image -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="with_controller" default="false"/>   <!-- true: the motors (or the sim robot) move -->
   <arg name="sim" default="false"/>               <!-- true: sim_bot replaces camera and motors -->
   <arg name="world" default="line_track_yellow"/> <!-- sim world (sim_bot/worlds/<name>.yaml) -->
   <arg name="camera_type" default="jetbot"/>
   <arg name="line_color" default="yellow"/>       <!-- yellow | black | red | blue -->
   <arg name="config" default="$(find workshop)/config/line_follow.yaml"/>
-  <arg name="web_video" default="true"/>          <!-- start web_video_server -->
+  <arg name="web_video" default="$(eval robot_ns == '/')"/>  <!-- start web_video_server; default: only at the root (one root server lists every robot) -->
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -21,8 +24,9 @@
   </group>
   <group if="$(arg sim)">
     <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="world" value="$(arg world)"/>
-      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
+      <arg name="cmd_vel_topic" value="sim_bot/cmd_vel"/>   <!-- moved only through the controller -->
       <arg name="plot" value="$(arg plot)"/>
     </include>
   </group>
@@ -43,5 +47,6 @@
     <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
+  </group>
   </group>
 </launch>

@@ -6,6 +6,8 @@
        In the simulator: roslaunch workshop line_follow_with_detection.launch sim:=true with_controller:=true
        Watch http://<robot-ip>:8080/stream?topic=/detections/overlay
          and http://<robot-ip>:8080/stream?topic=/line_follower/overlay_image -->
+  <arg name="ns" default=""/>                     <!-- robot namespace ("r1", under $ROS_NAMESPACE); empty: the root -->
+  <arg name="robot_ns" value="$(eval ns if ns.startswith('/') else '/' + '/'.join(p for p in (optenv('ROS_NAMESPACE', '').strip('/'), ns.strip('/')) if p))"/>
   <arg name="with_controller" default="false"/>
   <arg name="sim" default="false"/>
   <arg name="world" default="line_track_person"/>
@@ -13,10 +15,11 @@
   <arg name="target_id" default="1"/>
   <arg name="resume_after_s" default="-1.0"/>     <!-- negative: stay stopped (workshop) -->
   <arg name="config" default="$(find workshop)/config/line_follow_with_detection.yaml"/>
-  <arg name="web_video" default="true"/>
+  <arg name="web_video" default="$(eval robot_ns == '/')"/>  <!-- start web_video_server; default: only at the root (one root server lists every robot) -->
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>
+  <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -25,8 +28,9 @@
   </group>
   <group if="$(arg sim)">
     <include file="$(find sim_bot)/launch/sim_bot.launch">
+      <arg name="ns" value="$(arg robot_ns)"/>
       <arg name="world" value="$(arg world)"/>
-      <arg name="cmd_vel_topic" value="/sim_bot/cmd_vel"/>
+      <arg name="cmd_vel_topic" value="sim_bot/cmd_vel"/>
       <arg name="plot" value="$(arg plot)"/>
     </include>
   </group>
@@ -52,5 +56,6 @@
     <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
+  </group>
   </group>
 </launch>

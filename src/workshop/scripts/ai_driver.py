@@ -43,9 +43,9 @@ class AIDriverNode:
         self._last_msg_s = None
         self._last_kind = None
         self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "cmd_vel", str))
-        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+        rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1, tcp_nodelay=True)
-        topic = get_param("~detections_topic", "/detections/info", str)
+        topic = get_param("~detections_topic", "detections/info", str)
         rospy.Subscriber(topic, Detection2DArray, self.on_detections, queue_size=1, tcp_nodelay=True)
         self._timer = rospy.Timer(rospy.Duration(get_param("~watchdog_period_s", 0.1, float, 0.01, 5.0)),
                                   self.watchdog)

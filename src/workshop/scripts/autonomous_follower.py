@@ -74,16 +74,16 @@ class AutonomousFollowerNode(object):
             rospy.logerr("cannot write the CSV logs in %s (%s): running without them", log_dir, exc)
             self.cmd_log, self.control_log = csv_log.NullLog(), csv_log.NullLog()
 
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
-        self.led_pub = rospy.Publisher(get_param("~led_topic", "/led", str), ColorRGBA, queue_size=1, latch=True)
+        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "cmd_vel", str), Twist, queue_size=1)
+        self.led_pub = rospy.Publisher(get_param("~led_topic", "led", str), ColorRGBA, queue_size=1, latch=True)
         # State for teachers and tests: published on change and once a second (latched).
         self.status_pub = rospy.Publisher("~status", String, queue_size=2, latch=True)
         self._last_status_key = None
         self._last_status_time_s = 0.0
         self.battery_throttle = LogThrottle(60.0)
-        rospy.Subscriber(get_param("~scan_topic", "/scan", str), LaserScan, self._on_scan, queue_size=1, tcp_nodelay=True)
-        rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
-        rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber(get_param("~scan_topic", "scan", str), LaserScan, self._on_scan, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber(get_param("~voltage_topic", "voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber(get_param("~odom_topic", "odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
 
         self.mqtt = MqttLink.from_params(
             get_param, get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),

@@ -57,10 +57,10 @@ class FaceControlNode:
         self._active = None
         self._last_msg_s = None
         self._stale_logged = False
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
-        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "cmd_vel", str), Twist, queue_size=1)
+        rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1, tcp_nodelay=True)
-        self.pose_topic = get_param("~pose_topic", "/pose_estimations/info", str)
+        self.pose_topic = get_param("~pose_topic", "pose_estimations/info", str)
         rospy.Subscriber(self.pose_topic, Pose2DArray, self.on_pose, queue_size=1, tcp_nodelay=True)
         self._timer = rospy.Timer(rospy.Duration(0.2), self.watchdog)
         rate_hz = get_param("~dead_reckoning_rate_hz", 50.0, float, 0.0, 1000.0)

@@ -68,9 +68,9 @@ class FollowMeVisionNode(object):
                                          on_status=lambda text: rospy.loginfo(text))
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
-        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+        rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self._on_image_size, queue_size=1, tcp_nodelay=True)
-        rospy.Subscriber(get_param("~detections_topic", "/detections/info", str), Detection2DArray,
+        rospy.Subscriber(get_param("~detections_topic", "detections/info", str), Detection2DArray,
                          self._on_detections, queue_size=5, tcp_nodelay=True)
         # Once a second: status also without detections (is MQTT up?), and "stop" while
         # following when the detector has gone quiet (the robot stops at once instead of after

@@ -29,7 +29,7 @@ class LineFollowWithDetection:
         self._last_detections_s = None
         self._logic_lock = threading.Lock()
         self.line = LineFollowNode(hold=self._hold_reason)
-        self._sub = rospy.Subscriber(get_param("~detections_topic", "/detections/info", str),
+        self._sub = rospy.Subscriber(get_param("~detections_topic", "detections/info", str),
                                      Detection2DArray, self._on_detections, queue_size=5, tcp_nodelay=True)
         self._timer = rospy.Timer(rospy.Duration(1.0), self._check_detector)
         rospy.loginfo("%s: stops for class id %d (score >= %.2f), %s", rospy.get_name(), target_id,

@@ -35,10 +35,10 @@ class SegDriveNode:
         self._size = (0, 0)
         self._last_cloud_s = None
         self._last_reason = None
-        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "/cmd_vel", str))
-        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "cmd_vel", str))
+        rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1, tcp_nodelay=True)
-        topic = get_param("~positions_topic", "/segnet_estimations/positions", str)
+        topic = get_param("~positions_topic", "segnet_estimations/positions", str)
         rospy.Subscriber(topic, PointCloud, self.on_positions, queue_size=1, tcp_nodelay=True)
         self._timer = rospy.Timer(rospy.Duration(get_param("~watchdog_period_s", 0.1, float, 0.01, 5.0)),
                                   self.watchdog)

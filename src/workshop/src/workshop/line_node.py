@@ -55,7 +55,7 @@ def read_line_params(default_color=DEFAULT_COLOR):
         "line_color": detector.label,   # what is really followed (yellow for an unknown name)
         "bands": [(tuple(int(v) for v in lo), tuple(int(v) for v in hi)) for lo, hi in detector.bands],
         "frame_timeout_s": get_param("~frame_timeout_s", 0.5, float, 0.05),
-        "image_topic": get_param("~image_topic", "/camera/image_raw", str),
+        "image_topic": get_param("~image_topic", "camera/image_raw", str),
         "cmd_vel_topic": get_param("~cmd_vel_topic", "cmd_vel", str),
         "overlay_topic": get_param("~overlay_topic", "line_follower/overlay_image", str),
     }
