@@ -62,3 +62,24 @@ def test_inconsistent_or_empty_messages_are_rejected(mutate):
     mutate(msg)
     with pytest.raises(BadImage):
         image_to_bgr(msg)
+
+
+@pytest.mark.parametrize("alias, colour", [("8UC3", "bgr8"), ("8UC4", "bgra8"), ("8UC1", "mono8")])
+def test_opencv_type_aliases_decode_like_their_colour_encoding(alias, colour):
+    data = np.random.default_rng(2).integers(0, 255, size={"8UC1": (4, 5)}.get(alias, (4, 5, int(alias[-1]))),
+                                             dtype=np.uint8)
+    msg = array_to_image(data, encoding=alias)
+    assert np.array_equal(image_to_bgr(msg), image_to_bgr(array_to_image(data, encoding=colour)))
+
+
+def test_trailing_bytes_after_the_last_row_are_ignored():
+    bgr = pattern()
+    msg = array_to_image(bgr)
+    msg.data = msg.data + b"\x00" * 7
+    assert np.array_equal(image_to_bgr(msg), bgr)
+
+
+@pytest.mark.parametrize("shape, encoding", [((4, 5), "rgb8"), ((4, 5, 3), "mono8"), ((4, 5, 3), "no_such")])
+def test_an_encoding_that_does_not_fit_the_array_is_refused_with_both_named(shape, encoding):
+    with pytest.raises(ValueError, match=encoding):
+        array_to_image(np.zeros(shape, np.uint8), encoding=encoding)

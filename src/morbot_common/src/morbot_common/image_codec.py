@@ -1,24 +1,38 @@
-"""sensor_msgs/Image <-> numpy conversions, written once for every node of the workspace.
+"""sensor_msgs/Image <-> numpy conversions for every node of the workspace, through cv_bridge.
 
-Decoding accepts what cameras and our nodes send (bgr8, rgb8, bgra8, rgba8, mono8 and their
-8UC1/8UC3/8UC4 aliases) and returns a contiguous BGR uint8 array of shape (height, width, 3).
-Anything else raises UnsupportedEncoding; a message whose size fields do not match its data
-raises BadImage. Both are ValueError subclasses whose text is fit for a log line.
+cv_bridge does the conversion; this module adds what it leaves out:
+- decoding accepts exactly what cameras and our nodes send (bgr8, rgb8, bgra8, rgba8, mono8 and
+  their 8UC3/8UC4/8UC1 aliases, read as bgr8/bgra8/mono8) and always returns a contiguous BGR
+  uint8 array of shape (height, width, 3) (for bgr8, a read-only view of the message's data);
+- anything else raises UnsupportedEncoding, and a message whose size fields do not match its data
+  raises BadImage (cv_bridge would read past the row padding or fail with a numpy buffer error).
+Both are ValueError subclasses whose text is fit for a log line.
 """
-import numpy as np
+import warnings
 
-# encoding -> (channels, code that turns it into BGR, None when already BGR)
+import numpy as np
+from cv_bridge import CvBridge, CvBridgeError
+
+# cv_bridge's encoder still calls numpy's tostring() (same bytes as tobytes()); numpy 1.x warns
+# on every call. The filter is limited to that message from cv_bridge.
+warnings.filterwarnings("ignore", message=r"tostring\(\) is deprecated", category=DeprecationWarning,
+                        module=r"cv_bridge")
+
+# encoding -> (channels, the colour encoding cv_bridge converts from)
 _DECODERS = {
-    "bgr8": (3, None),
-    "8UC3": (3, None),
-    "rgb8": (3, "rgb"),
-    "bgra8": (4, "bgra"),
-    "8UC4": (4, "bgra"),
-    "rgba8": (4, "rgba"),
-    "mono8": (1, "mono"),
-    "8UC1": (1, "mono"),
+    "bgr8": (3, "bgr8"),
+    "8UC3": (3, "bgr8"),
+    "rgb8": (3, "rgb8"),
+    "bgra8": (4, "bgra8"),
+    "8UC4": (4, "bgra8"),
+    "rgba8": (4, "rgba8"),
+    "mono8": (1, "mono8"),
+    "8UC1": (1, "mono8"),
 }
 SUPPORTED_ENCODINGS = tuple(_DECODERS)
+_ENCODE_DEFAULTS = {1: "mono8", 3: "bgr8", 4: "bgra8"}
+
+_bridge = CvBridge()
 
 
 class UnsupportedEncoding(ValueError):
@@ -29,63 +43,82 @@ class BadImage(ValueError):
     """The image message is empty or its size fields disagree with its data."""
 
 
-def image_to_array(msg):
-    """Returns the image as an (h, w, channels) uint8 view of msg.data, without conversion."""
+def _checked_layout(msg):
+    """Returns (channels, colour encoding, row bytes) after checking msg's fields and data size."""
     encoding = msg.encoding
     if encoding not in _DECODERS:
         raise UnsupportedEncoding(
             "unsupported image encoding %r (supported: %s)" % (encoding, ", ".join(SUPPORTED_ENCODINGS)))
-    channels = _DECODERS[encoding][0]
+    channels, colour = _DECODERS[encoding]
     h, w, step = int(msg.height), int(msg.width), int(msg.step)
     if h <= 0 or w <= 0:
         raise BadImage("empty image (%dx%d)" % (w, h))
     row_bytes = w * channels
     if step < row_bytes:
         raise BadImage("image step %d is smaller than width*channels = %d" % (step, row_bytes))
-    data = msg.data
-    if len(data) < step * h:
+    if len(msg.data) < step * h:
         raise BadImage("image data has %d bytes, %dx%d with step %d needs %d"
-                       % (len(data), w, h, step, step * h))
-    buf = np.frombuffer(data, dtype=np.uint8, count=step * h).reshape(h, step)
-    return buf[:, :row_bytes].reshape(h, w, channels)
+                       % (len(msg.data), w, h, step, step * h))
+    return channels, colour, row_bytes
+
+
+class _PackedImage:
+    """The fields cv_bridge reads, with rows packed (cv_bridge ignores `step`) and trailing bytes
+    dropped (it needs the exact buffer size)."""
+
+    def __init__(self, msg, colour, row_bytes):
+        h, step = int(msg.height), int(msg.step)
+        rows = np.frombuffer(msg.data, dtype=np.uint8, count=step * h).reshape(h, step)
+        self.data = rows[:, :row_bytes].tobytes() if step != row_bytes else msg.data[:step * h]
+        self.height, self.width = h, int(msg.width)
+        self.step, self.encoding, self.is_bigendian = row_bytes, colour, 0
+
+
+def image_to_array(msg):
+    """Returns the image as an (h, w, channels) uint8 array of its own channel order."""
+    channels, colour, row_bytes = _checked_layout(msg)
+    arr = _bridge.imgmsg_to_cv2(_packed(msg, colour, row_bytes), "passthrough")
+    return arr.reshape(int(msg.height), int(msg.width), channels)
 
 
 def image_to_bgr(msg):
     """Decodes a sensor_msgs/Image (or anything with its fields) into a BGR uint8 array."""
-    arr = image_to_array(msg)
-    code = _DECODERS[msg.encoding][1]
-    if code is None:
-        return np.ascontiguousarray(arr)
-    if code == "rgb":
-        return np.ascontiguousarray(arr[:, :, ::-1])
-    if code == "bgra":
-        return np.ascontiguousarray(arr[:, :, :3])
-    if code == "rgba":
-        return np.ascontiguousarray(arr[:, :, 2::-1])
-    return np.ascontiguousarray(np.repeat(arr, 3, axis=2))  # mono
+    _, colour, row_bytes = _checked_layout(msg)
+    # bgr8 needs no conversion: cv_bridge's passthrough is a zero-copy, read-only view of the data.
+    desired = "passthrough" if colour == "bgr8" else "bgr8"
+    try:
+        return np.ascontiguousarray(_bridge.imgmsg_to_cv2(_packed(msg, colour, row_bytes), desired))
+    except CvBridgeError as e:  # not expected for the encodings above; keep the ValueError promise
+        raise UnsupportedEncoding("cannot convert %r to bgr8: %s" % (msg.encoding, e))
+
+
+def _packed(msg, colour, row_bytes):
+    """msg itself when cv_bridge can read it as it is, else a packed copy of its fields."""
+    if (msg.encoding == colour and int(msg.step) == row_bytes and not msg.is_bigendian
+            and len(msg.data) == row_bytes * int(msg.height)):
+        return msg
+    return _PackedImage(msg, colour, row_bytes)
 
 
 def array_to_image(array, encoding=None, stamp=None, frame_id=""):
-    """Builds a sensor_msgs/Image from a uint8 array: (h, w, 3) -> bgr8, (h, w) -> mono8."""
-    from sensor_msgs.msg import Image  # local import: the decoder above needs no ROS
-
-    arr = np.ascontiguousarray(array)
+    """Builds a sensor_msgs/Image from a uint8 array: (h, w, 3) -> bgr8, (h, w, 4) -> bgra8,
+    (h, w) or (h, w, 1) -> mono8, unless `encoding` names another one with as many channels."""
+    arr = np.asarray(array)
     if arr.dtype != np.uint8:
         raise ValueError("only uint8 images are encoded, got %s" % arr.dtype)
     if arr.ndim == 2:
-        channels, default = 1, "mono8"
-    elif arr.ndim == 3 and arr.shape[2] in (1, 3, 4):
+        channels = 1
+    elif arr.ndim == 3 and arr.shape[2] in _ENCODE_DEFAULTS:
         channels = arr.shape[2]
-        default = {1: "mono8", 3: "bgr8", 4: "bgra8"}[channels]
     else:
         raise ValueError("cannot encode an image of shape %s" % (arr.shape,))
-    msg = Image()
+    encoding = encoding or _ENCODE_DEFAULTS[channels]
+    try:
+        msg = _bridge.cv2_to_imgmsg(arr, encoding)
+    except (CvBridgeError, KeyError, TypeError, RuntimeError) as e:
+        raise ValueError("cannot encode a %d-channel image as %r: %s" % (channels, encoding, e))
     if stamp is not None:
         msg.header.stamp = stamp
     msg.header.frame_id = frame_id
-    msg.height, msg.width = int(arr.shape[0]), int(arr.shape[1])
-    msg.encoding = encoding or default
     msg.is_bigendian = 0
-    msg.step = msg.width * channels
-    msg.data = arr.tobytes()
     return msg
