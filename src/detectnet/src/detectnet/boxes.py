@@ -1,6 +1,7 @@
-"""Detections as plain data, box overlap and non-maximum suppression (numpy only, no ROS)."""
+"""Detections as plain data, box overlap and non-maximum suppression (OpenCV's), no ROS."""
 import collections
 
+import cv2
 import numpy as np
 
 
@@ -38,41 +39,36 @@ def iou(box_a, box_b):
     return inter / union if union > 0 else 0.0
 
 
-def nms(boxes, scores, iou_threshold):
-    """Greedy non-maximum suppression.
-
-    boxes (N, 4) x1, y1, x2, y2; scores (N,). Returns the indices kept, best score first: a box is
-    dropped when it overlaps an already kept one by IoU > iou_threshold.
-    """
+def _xywh(boxes):
+    """(N, 4) x1, y1, x2, y2 -> (N, 4) x, y, width, height, the box layout of OpenCV's NMS."""
     boxes = np.asarray(boxes, dtype=np.float64).reshape(-1, 4)
-    scores = np.asarray(scores, dtype=np.float64).reshape(-1)
-    if boxes.shape[0] == 0:
+    return np.concatenate([boxes[:, :2], boxes[:, 2:] - boxes[:, :2]], axis=1)
+
+
+def _as_indices(kept):
+    return np.asarray(kept, dtype=np.int64).reshape(-1)
+
+
+def nms(boxes, scores, iou_threshold):
+    """Greedy non-maximum suppression (OpenCV's cv2.dnn.NMSBoxes).
+
+    boxes (N, 4) x1, y1, x2, y2; scores (N,) in 0..1 (a score of 0 is never kept). Returns the
+    indices kept, best score first: a box is dropped when it overlaps an already kept one by
+    IoU > iou_threshold.
+    """
+    xywh = _xywh(boxes)
+    if xywh.shape[0] == 0:
         return np.zeros(0, dtype=np.int64)
-    x1, y1, x2, y2 = boxes.T
-    areas = np.clip(x2 - x1, 0, None) * np.clip(y2 - y1, 0, None)
-    order = np.argsort(-scores, kind="stable")
-    keep = []
-    while order.size:
-        i = order[0]
-        keep.append(i)
-        rest = order[1:]
-        iw = np.clip(np.minimum(x2[i], x2[rest]) - np.maximum(x1[i], x1[rest]), 0, None)
-        ih = np.clip(np.minimum(y2[i], y2[rest]) - np.maximum(y1[i], y1[rest]), 0, None)
-        inter = iw * ih
-        union = areas[i] + areas[rest] - inter
-        overlap = np.where(union > 0, inter / np.where(union > 0, union, 1.0), 0.0)
-        order = rest[overlap <= iou_threshold]
-    return np.asarray(keep, dtype=np.int64)
+    scores = np.asarray(scores, dtype=np.float32).reshape(-1)
+    return _as_indices(cv2.dnn.NMSBoxes(xywh, scores, 0.0, float(iou_threshold)))
 
 
 def batched_nms(boxes, scores, class_ids, iou_threshold):
-    """Per-class NMS: boxes of different classes never suppress each other.
-    Returns kept indices, best score first."""
-    boxes = np.asarray(boxes, dtype=np.float64).reshape(-1, 4)
-    class_ids = np.asarray(class_ids).reshape(-1)
-    if boxes.shape[0] == 0:
+    """Per-class NMS (OpenCV's cv2.dnn.NMSBoxesBatched): boxes of different classes never
+    suppress each other. Returns kept indices, best score first."""
+    xywh = _xywh(boxes)
+    if xywh.shape[0] == 0:
         return np.zeros(0, dtype=np.int64)
-    # Shift each class into its own region of the plane so one NMS pass handles all classes.
-    span = float(max(boxes.max(), 0.0)) + 1.0
-    offsets = (class_ids.astype(np.float64) * span)[:, None]
-    return nms(boxes + offsets, scores, iou_threshold)
+    scores = np.asarray(scores, dtype=np.float32).reshape(-1)
+    class_ids = np.asarray(class_ids, dtype=np.int32).reshape(-1)
+    return _as_indices(cv2.dnn.NMSBoxesBatched(xywh, scores, class_ids, 0.0, float(iou_threshold)))
