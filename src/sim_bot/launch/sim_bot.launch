@@ -11,7 +11,8 @@
   <arg name="cmd_timeout" default="0.5"/>         <!-- s; older commands count as zero -->
   <arg name="scan_front_angle" default="0"/>     <!-- deg: scan angle straight ahead (180: thesis robot) -->
   <arg name="output" default="log"/>
-  <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="false">
+  <!-- required: a wrong world (or any other sim_bot failure) ends the whole launch -->
+  <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find sim_bot)/config/sim_bot.yaml"/>
     <param name="world" value="$(arg world)"/>
     <param name="robot" value="$(arg robot)"/>

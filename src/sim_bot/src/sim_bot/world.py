@@ -13,6 +13,7 @@
 Coordinates: metres, x east, y north, yaw counter-clockwise from +x (REP 103). The file format is
 documented in the package README and in the worlds themselves.
 """
+import difflib
 import math
 import os
 
@@ -465,8 +466,12 @@ def world_path(name_or_path):
         candidate += ".yaml"
     if os.path.isfile(candidate):
         return candidate
-    raise WorldError("world %r not found (neither a file nor one of: %s)"
-                     % (name_or_path, ", ".join(list_worlds())))
+    known = list_worlds()
+    close = difflib.get_close_matches(os.path.splitext(os.path.basename(name_or_path))[0], known, n=3,
+                                      cutoff=0.6)
+    hint = ("\ndid you mean world:=%s?" % " or world:=".join(close)) if close else ""
+    raise WorldError("world %r not found (neither a file nor one of: %s)%s"
+                     % (name_or_path, ", ".join(known), hint))
 
 
 def list_worlds():
