@@ -10,7 +10,9 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
 source "$ROOT/tools/env.sh"
 mkdir -p "$ROOT/artifacts/demo"
-launch=(workshop FTL_demo.launch sim:=true plot:="$ROOT/artifacts/demo/ftl_trajectory.png")
+plot="$ROOT/artifacts/demo/ftl_trajectory.png"
+rm -f "$plot"
+launch=(workshop FTL_demo.launch sim:=true plot:="$plot")
 # In the sim, as on the robot, nothing moves without the controller: the demo lets it drive
 # unless the caller says otherwise.
 [[ " $* " == *" with_controller:="* ]] || launch+=(with_controller:=true)
@@ -32,9 +34,14 @@ trap 'kill $walker 2>/dev/null || true' EXIT
 
 rc=0
 if [[ -n "${DEMO_SECONDS:-}" ]]; then
-  timeout --signal=INT --kill-after=10 "$DEMO_SECONDS" roslaunch "${launch[@]}" "$@" || rc=$?
+  timeout --signal=INT --kill-after=30 "$DEMO_SECONDS" roslaunch "${launch[@]}" "$@" || rc=$?
   [[ $rc -eq 124 ]] && rc=0   # stopped by DEMO_SECONDS, as asked
 else
   roslaunch "${launch[@]}" "$@" || rc=$?
+fi
+if [[ -s "$plot" ]]; then
+  echo "[demo] trajectory plot (paths with time markers, distance to the person): $plot"
+else
+  echo "[demo] no trajectory plot was written (the simulator did not run to a clean stop); see the log above"
 fi
 exit $rc

@@ -3,8 +3,9 @@
   <name>camera_publish</name>
   <version>0.1.0</version>
   <description>camera_publisher.py: CSI camera, webcam or file to /camera/image_raw and /image_size.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

@@ -3,8 +3,9 @@
   <name>detectnet</name>
   <version>0.1.0</version>
   <description>detectnet_ros_node.py: offline COCO object detection to vision_msgs/Detection2DArray and an overlay image.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

@@ -3,8 +3,9 @@
   <name>jetbot_control_node</name>
   <version>0.1.0</version>
   <description>jetbot_controller.py: /cmd_vel to the motors (JetBot MotorHAT, Yahboom ROS expansion board over serial), with a deadman watchdog.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

@@ -3,8 +3,9 @@
   <name>morbot_common</name>
   <version>0.1.0</version>
   <description>Shared ROS-free helpers of the MorBot workspace: image encodings, parameter loading, throttled logging helpers, the newest-frame buffer.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

@@ -3,8 +3,9 @@
   <name>posenet</name>
   <version>0.1.0</version>
   <description>posenet_ros_node.py and the posenet/Pose2DArray message: multi-person 2D keypoints.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>

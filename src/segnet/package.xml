@@ -3,8 +3,9 @@
   <name>segnet</name>
   <version>0.1.0</version>
   <description>segnet_ros_node.py: floor segmentation to /segnet_estimations/positions and overlays.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

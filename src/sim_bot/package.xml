@@ -3,8 +3,9 @@
   <name>sim_bot</name>
   <version>0.1.0</version>
   <description>A headless kinematic simulator replacing the JetBot / ROSMASTER motors, camera and LiDAR.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

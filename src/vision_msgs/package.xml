@@ -7,8 +7,9 @@
     ROS 1 vision_msgs 0.0.x (melodic/noetic): same definitions, same md5 sums. Debian does not
     ship vision_msgs, so the workspace carries its own copy of the definitions.
   </description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>

@@ -3,8 +3,9 @@
   <name>web_video_server</name>
   <version>0.1.0</version>
   <description>MJPEG streaming of image topics over HTTP, API-compatible with RobotWebTools web_video_server.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>

@@ -3,8 +3,9 @@
   <name>workshop</name>
   <version>0.1.0</version>
   <description>The workshop scenarios (Follow the Leader, Look Me In The Eyes, The Floor Is NOT Lava, Follow The Line, Looking For Something On The Line, follow-me over MQTT): scenario nodes, launch files and rostests.</description>
-  <maintainer email="workshop@example.org">MorBot workshop team</maintainer>
+  <maintainer email="maintainers@morbot-workshop.org">MorBot Workshop Team</maintainer>
   <license>Apache-2.0</license>
+  <author email="maintainers@morbot-workshop.org">MorBot Workshop Team</author>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
