@@ -15,7 +15,7 @@ each server's CPU (user+system s/s, psutil), its thread count, fps per viewer an
 the frames (arrival - header stamp) p50/p95. Then bytes/s of type=vp8 against MJPEG, and RSS
 under a deliberately slow viewer.
 Goals: ours <= 0.077 cores at 1 viewer and <= 0.3 x 0.451 = 0.135 at 8 (the C++ reference's
-figures on this kind of machine), slow viewer: RSS grows < 5 MB.
+figures, measured on a 2-core x86-64 PC with the same topic and query), slow viewer: RSS grows < 5 MB.
 Usage: bench_web_video_server.py [--phase-s 6] [--reps 2] [--slow-s 20]. Exit 1 on a missed goal.
 """
 import argparse
