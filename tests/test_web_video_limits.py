@@ -247,7 +247,7 @@ def test_out_of_file_descriptors_the_server_backs_off_without_spinning_and_recov
 
 
 def test_oversized_or_malformed_requests_and_caps_get_clear_errors():
-    app = make_server(max_clients=2, max_pipelines=2, max_body_bytes=65536)
+    app = make_server(max_clients=2, max_pipelines=2, max_body_bytes=65536, snapshot_timeout_s=1.5)
     try:
         status, _, body = http(app, "/stream?topic=/bad%20name")
         assert status == 400 and b"not a legal ROS topic name" in body
@@ -271,6 +271,19 @@ def test_oversized_or_malformed_requests_and_caps_get_clear_errors():
         assert status == 503 and b"cap" in body
         a.close()
         b.close()
+        # Snapshots of a silent topic wait; past half the worker pool they are turned away at
+        # once, and the pages still answer.
+        waiting = [threading.Thread(target=http, args=(app, "/snapshot?topic=/big"), daemon=True)
+                   for _ in range(4)]
+        for t in waiting:
+            t.start()
+        time.sleep(0.3)
+        t0 = time.monotonic()
+        status, _, body = http(app, "/snapshot?topic=/big")
+        assert status == 503 and b"snapshots are waiting" in body
+        assert http(app, "/")[0] == 200 and time.monotonic() - t0 < 1.0
+        for t in waiting:
+            t.join(5.0)
         # No wildcard CORS: other web sites' scripts cannot read the robot's pages.
         status, headers, _ = http(app, "/")
         assert status == 200 and headers.get("Access-Control-Allow-Origin") is None

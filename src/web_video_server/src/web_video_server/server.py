@@ -239,6 +239,9 @@ class VideoServerApp:
         self._poll_busy = False
         self._next_poll = 0.0
         self._next_scan = 0.0
+        # Snapshots may wait seconds for a frame: at most half the workers do, so pages, streams
+        # and route handlers always find a free one.
+        self._snapshot_slots = threading.BoundedSemaphore(max(1, self.config.workers // 2))
 
     # -- life cycle ------------------------------------------------------------------------------
     def start(self, address, port):
@@ -699,6 +702,15 @@ class VideoServerApp:
         topic, options = self._options(request)
         if options.kind == "vp8":
             options.kind = "mjpeg"  # a snapshot is one picture
+        if not self._snapshot_slots.acquire(blocking=False):
+            raise Busy("%d snapshots are waiting for frames (the cap); try later"
+                       % max(1, self.config.workers // 2))
+        try:
+            self._snapshot_locked(conn, topic, options)
+        finally:
+            self._snapshot_slots.release()
+
+    def _snapshot_locked(self, conn, topic, options):
         deadline = time.monotonic() + self.config.snapshot_timeout_s
         source = choose_source(topic, options, self.topic_types())
         while source is None and time.monotonic() < deadline and not self.stopping.is_set():
