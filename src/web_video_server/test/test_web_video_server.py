@@ -135,6 +135,15 @@ class TestWebVideoServer(unittest.TestCase):
         self.assertIn('<a href="/stream_viewer?topic=/wvs_test/pattern">/wvs_test/pattern</a>', text)
         self.assertIn("/stream?topic=/wvs_test/mask", text)
         self.assertNotIn("/rosout", text)  # not an image topic
+        # Grouped by the publishing node's namespace: the root first, then /r1 with its camera.
+        deadline = time.time() + 10.0
+        while "/r1/camera/image_raw" not in text and time.time() < deadline:
+            time.sleep(0.5)
+            text = self.get("/")[2].decode()
+        root, r1 = text.index("root namespace"), text.index("namespace /r1")
+        self.assertLess(root, text.index("topic=/wvs_test/pattern"))
+        self.assertLess(text.index("topic=/wvs_test/pattern"), r1)
+        self.assertLess(r1, text.index("topic=/r1/camera/image_raw"))
 
     def test_snapshot_is_a_jpeg_of_the_source_size_or_of_width_and_height(self):
         status, headers, body = self.get("/snapshot?topic=/wvs_test/pattern")
