@@ -26,6 +26,7 @@ from morbot_common.image_codec import array_to_image
 PKG = "web_video_server"
 TOPICS = ["/wvs_leak/t%d" % i for i in range(16)]
 CYCLES = 1000
+PARALLEL = 4  # snapshot clients at once: the server lets half its 8 workers wait on snapshots
 
 
 def http_status(port, path, timeout_s=10.0):
@@ -90,15 +91,14 @@ class TestResources(unittest.TestCase):
         return sorted(t for t, nodes in state[1] if "/web_video_server" in nodes)
 
     def test_subscribe_leave_cycles_and_unlisted_names_leave_fds_and_threads_at_baseline(self):
-        # Warm up: the first subscriptions start rospy's shared machinery and the server's
-        # worker threads (a fixed pool).
-        with ThreadPoolExecutor(8) as pool:
+        # Warm up: the first subscriptions start rospy's shared machinery.
+        with ThreadPoolExecutor(PARALLEL) as pool:
             warm = list(pool.map(lambda i: http_status(self.port, "/snapshot?topic=%s" % TOPICS[i % 16]),
                                  range(32)))
         self.assertEqual(warm, [200] * 32)
         base_fds, base_threads = self.settled_usage()
         t0 = time.monotonic()
-        with ThreadPoolExecutor(8) as pool:
+        with ThreadPoolExecutor(PARALLEL) as pool:
             statuses = list(pool.map(lambda i: http_status(self.port, "/snapshot?topic=%s" % TOPICS[i % 16]),
                                      range(CYCLES)))
         cycle_s = time.monotonic() - t0

@@ -266,6 +266,11 @@ class VideoServerApp:
         self._sel.register(self._wake_r, selectors.EVENT_READ, "wake")
         self._sel.register(sock, selectors.EVENT_READ, "listen")
         self._pool = ThreadPoolExecutor(max_workers=self.config.workers, thread_name_prefix="http")
+        # Start every worker now, so the thread count stays the same whatever the load.
+        barrier = threading.Barrier(self.config.workers + 1)
+        for _ in range(self.config.workers):
+            self._pool.submit(_wait_barrier, barrier)
+        _wait_barrier(barrier)
         self._thread = threading.Thread(target=self._loop, name="http-loop", daemon=True)
         self._thread.start()
         self._reaper = threading.Thread(target=self._reap_loop, name="reaper", daemon=True)
@@ -871,6 +876,13 @@ class VideoServerApp:
             conn.want_write = on
             events = selectors.EVENT_READ | (selectors.EVENT_WRITE if on else 0)
             self._sel.modify(conn.sock, events, conn)
+
+
+def _wait_barrier(barrier):
+    try:
+        barrier.wait(5.0)
+    except threading.BrokenBarrierError:
+        pass
 
 
 class _TurnedAway(Exception):
