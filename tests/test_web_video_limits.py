@@ -106,16 +106,19 @@ def test_slowloris_and_a_thousand_idle_connections_neither_stall_a_viewer_nor_sp
         dropped_after = {}
 
         def trickle():
-            for ch in b"GET /stream?topic=/cam HTTP/1.1\r\nX-a: " + b"b" * 100:
+            # One byte every 0.5 s; between bytes, look every 20 ms whether the server hung up.
+            for i, ch in enumerate(b"GET /stream?topic=/cam HTTP/1.1\r\nX-a: " + b"b" * 100):
                 try:
                     slow.send(bytes([ch]))
-                    if slow.recv(1, socket.MSG_DONTWAIT) == b"":
-                        break
-                except BlockingIOError:
-                    pass
-                except OSError:
+                    for _ in range(25):
+                        try:
+                            if slow.recv(1, socket.MSG_DONTWAIT) == b"":
+                                raise EOFError
+                        except BlockingIOError:
+                            pass
+                        time.sleep(0.02)
+                except (OSError, EOFError):
                     break
-                time.sleep(0.5)
             dropped_after["s"] = time.monotonic() - t_slow
         trickler = threading.Thread(target=trickle, daemon=True)
         trickler.start()
@@ -154,7 +157,7 @@ def test_slowloris_and_a_thousand_idle_connections_neither_stall_a_viewer_nor_sp
         assert fps >= 25.0
         assert max(index_times) < 1.0
         assert loop_cpu < 0.5  # no spinning on the idle sockets
-        assert 1.9 <= dropped_after["s"] <= 3.5
+        assert 1.9 <= dropped_after["s"] <= 2.0 + 0.3  # the timeout, plus the 0.1 s check period
         # The idle ones were dropped at the same header timeout.
         assert counts["reading"] == 0 and app.header_timeouts >= 1001
         sizes = {decode(u.next_part()[1]).shape for u in upscalers}
