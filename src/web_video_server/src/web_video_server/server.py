@@ -107,7 +107,7 @@ class ServerConfig:
         self.topic_poll_s = topic_poll_s
         self.title = title
         self.access_token = access_token  # needed for POSTs of changes_state routes off loopback
-        self.token_hint = token_hint  # where an operator finds the token (for the 403 text)
+        self.token_hint = token_hint  # where an operator finds the token (for the node's log)
         # None: a token is needed when bound to an address other than loopback; True/False force it.
         self.require_token = require_token
 
@@ -629,9 +629,11 @@ class VideoServerApp:
             raise HttpError(501, "%s is not served" % request.method)
         token_ok = self._token_ok(request)
         if request.method == "POST" and changes_state and self.token_required and not token_ok:
+            # (Where the token file lies is said in the robot's log, not to remote clients.)
             raise HttpError(403, "this page changes the robot: a POST needs the access token "
                                  "(header X-Access-Token, form field token, or open the page once "
-                                 "with ?token=...)%s" % self.config.token_hint)
+                                 "with ?token=...); the robot's web_video_server log says where "
+                                 "to find it")
         response = handler(routes.Request("GET" if request.method == "HEAD" else request.method,
                                           request.path, request.query, request.headers,
                                           request.body if request.method == "POST" else b"",
