@@ -16,6 +16,6 @@ search_angular: 0.1           # angular.z while searching (motor units; + = coun
 search_yaw_rate_radps: 1.26   # the robot's yaw rate at search_angular (JetBot: 2*0.63/0.10*0.1); sets the full turn's time
 positions_timeout_s: 0.5      # s without a floor estimate (segnet silent) -> stop
 watchdog_period_s: 0.1        # s between those checks
-cmd_vel_topic: /cmd_vel
-positions_topic: /segnet_estimations/positions
-image_size_topic: /image_size
+cmd_vel_topic: cmd_vel
+positions_topic: segnet_estimations/positions
+image_size_topic: image_size
