@@ -111,8 +111,9 @@ def test_a_lava_gap_is_not_bridged_but_tape_is():
 
 
 def test_driving_over_tape_the_floor_stays_found_while_the_tape_is_under_the_camera():
-    # real_room's tape (5 cm) is at x = -1.4: from x = -1.64 to -1.52 it fills the region in
-    # front of the robot that the floor's look is learnt from; the floor beyond is still found.
+    # real_room's tape (5 cm) is at x = -1.4: from x = -1.60 to -1.54 it fills the region in
+    # front of the robot that the floor's look is learnt from, then it lies in the image's bottom
+    # rows (x = -1.52); the floor beyond it is still found.
     from sim_bot.renderer import Renderer
     from sim_bot.world import load_world
 
@@ -120,7 +121,7 @@ def test_driving_over_tape_the_floor_stays_found_while_the_tape_is_under_the_cam
     renderer = Renderer(world)
     seg = _segmenter_for(world)
     agreements = []
-    for x in np.arange(-1.80, -1.40, 0.04):
+    for x in np.arange(-1.66, -1.45, 0.02):
         pose = (float(x), 0.0, 0.0)
         result = seg.segment(renderer.render(pose))
         agreements.append(seg.last_agreement)

@@ -50,12 +50,17 @@ def floor_columns(grown, lab, geometry, max_gap_m=0.12, edge_threshold=10.0,
     dist = geometry.row_distance_m(w, h)
     grown_b = grown.astype(bool)
     grown_b[:first_floor_row] = False
+    rows = np.arange(h)[:, None]
     labf = lab.astype(np.float32)
     light = labf[:, :, 0]
     lo, hi = float(lightness_ratio[0]), float(lightness_ratio[1])
     cols = np.arange(w)
-    rows = np.arange(h)[:, None]
-    active = grown_b[h - 1]                       # the floor reaches the bottom here
+    # The floor reaches the bottom here, or a band across it (tape) lies at the very bottom with
+    # the grown floor resuming within max_gap_m of the bottom row: the band is floor.
+    has = grown_b.any(axis=0)
+    lowest = h - 1 - np.argmax(grown_b[::-1], axis=0)
+    active = has & (dist[np.maximum(lowest - 1, 0)] - dist[h - 1] <= max_gap_m)
+    grown_b |= active[None, :] & (rows > lowest[None, :])
     tops = np.where(active, boundary_rows(grown_b), h).astype(np.int64)
     below_horizon = rows >= first_floor_row
     for _ in range(h):                            # each pass moves every open column up
