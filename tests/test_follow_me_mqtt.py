@@ -113,3 +113,135 @@ def test_a_link_started_before_the_broker_connects_once_it_is_up():
     finally:
         link.stop()
         b.cleanup()
+
+
+def _pub(broker, cid="pub"):
+    pub = MqttLink(port=broker.port, client_id=cid, subscribe=False, qos=1)
+    pub.start()
+    assert pub.wait_connected(5.0)
+    return pub
+
+
+def test_an_exception_in_the_handler_is_logged_and_the_link_keeps_delivering(broker):
+    statuses, got = [], []
+
+    def handler(payload):
+        if payload == b"boom":
+            raise RecursionError("maximum recursion depth exceeded")
+        got.append(payload)
+    sub = MqttLink(port=broker.port, client_id="sub", on_message=handler, on_status=statuses.append,
+                   qos=1, supervise=True)
+    sub.start()
+    pub = _pub(broker)
+    try:
+        assert sub.wait_connected(5.0)
+        time.sleep(0.2)
+        for _ in range(5):
+            pub.publish(b"boom")
+        pub.publish(protocol.encode("emergency_stop"))
+        deadline = time.monotonic() + 3.0
+        while not got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert got == [protocol.encode("emergency_stop")]
+        assert sub.handler_errors == 5 and sub.connected and sub.restarts == 0
+        errors = [s for s in statuses if "RecursionError" in s]
+        assert len(errors) == 1  # throttled: one line for the five
+    finally:
+        sub.stop()
+        pub.stop()
+
+
+def _wait_dead_and_back(sub, dead, timeout_s):
+    t0 = time.monotonic()
+    assert dead.wait(timeout_s), "the supervisor did not notice"
+    noticed_s = time.monotonic() - t0
+    assert not sub.connected
+    assert sub.wait_connected(10.0), "no reconnect"
+    return noticed_s, time.monotonic() - t0
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnhandledThreadExceptionWarning")
+def test_a_dead_client_thread_is_noticed_reported_and_replaced(broker):
+    dead, got, statuses = threading.Event(), [], []
+
+    def handler(payload):
+        if payload == b"die":
+            raise SystemExit("not an Exception: ends paho's thread")
+        got.append(payload)
+    sub = MqttLink(port=broker.port, client_id="sub", on_message=handler, qos=1, supervise=True,
+                   on_status=statuses.append, on_dead=lambda reason: dead.set(), check_period_s=0.2)
+    sub.start()
+    pub = _pub(broker)
+    try:
+        assert sub.wait_connected(5.0)
+        time.sleep(0.2)
+        pub.publish(b"die")
+        noticed_s, back_s = _wait_dead_and_back(sub, dead, 3.0)
+        print("dead thread noticed after %.2f s, reconnected after %.2f s" % (noticed_s, back_s))
+        assert noticed_s < 1.0 and sub.restarts == 1
+        assert any("thread has died" in s for s in statuses)
+        time.sleep(0.3)
+        pub.publish(protocol.encode("emergency_stop"))
+        deadline = time.monotonic() + 3.0
+        while not got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert got == [protocol.encode("emergency_stop")]
+    finally:
+        sub.stop()
+        pub.stop()
+
+
+def test_a_silent_client_thread_is_noticed_and_replaced(broker):
+    dead, got, release = threading.Event(), [], threading.Event()
+
+    def handler(payload):
+        if payload == b"hang":
+            release.wait(30.0)  # a handler stuck for good
+        got.append(payload)
+    sub = MqttLink(port=broker.port, client_id="sub", on_message=handler, qos=1, supervise=True,
+                   on_dead=lambda reason: dead.set(), check_period_s=0.2, silent_timeout_s=1.0)
+    sub.start()
+    pub = _pub(broker)
+    try:
+        assert sub.wait_connected(5.0)
+        time.sleep(1.5)
+        assert sub.connected and sub.restarts == 0  # heartbeats come back while healthy
+        pub.publish(b"hang")
+        noticed_s, back_s = _wait_dead_and_back(sub, dead, 4.0)
+        print("silent thread noticed after %.2f s, reconnected after %.2f s" % (noticed_s, back_s))
+        assert noticed_s < 2.0
+        time.sleep(0.3)
+        pub.publish(protocol.encode("activate"))
+        deadline = time.monotonic() + 3.0
+        while protocol.encode("activate") not in got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert protocol.encode("activate") in got
+    finally:
+        release.set()
+        sub.stop()
+        pub.stop()
+
+
+def test_the_generated_config_limits_size_queues_and_connections(broker):
+    with open(broker.conf_path) as f:
+        conf = f.read().splitlines()
+    for line in ("message_size_limit 4096", "max_queued_messages 100", "max_inflight_messages 20",
+                 "max_connections 32", "sys_interval 1"):
+        assert line in conf
+    got = []
+    sub = MqttLink(port=broker.port, client_id="sub", on_message=got.append, qos=1)
+    sub.start()
+    pub = _pub(broker)
+    try:
+        assert sub.wait_connected(5.0)
+        time.sleep(0.2)
+        pub.publish(b"x" * 5000)              # over message_size_limit: dropped by the broker
+        pub.publish(protocol.encode("stop"))
+        deadline = time.monotonic() + 3.0
+        while not got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.2)
+        assert got == [protocol.encode("stop")]
+    finally:
+        sub.stop()
+        pub.stop()

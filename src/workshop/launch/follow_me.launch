@@ -23,7 +23,7 @@
   <arg name="mqtt_port" default="1883"/>
   <arg name="mqtt_topic" default="robot/control"/>
   <arg name="mqtt_username" default=""/>          <!-- set both to require a login -->
-  <arg name="mqtt_password" default=""/>
+  <arg name="mqtt_password_file" default=""/>     <!-- file holding the password (never the password itself) -->
   <arg name="mqtt_tls_ca_file" default=""/>       <!-- clients: CA that signed the broker's cert -->
   <arg name="mqtt_tls_cert_file" default=""/>     <!-- clients: optional client certificate -->
   <arg name="mqtt_tls_key_file" default=""/>
@@ -51,7 +51,7 @@
       <param name="port" value="$(arg mqtt_port)"/>
       <param name="bind_address" value="$(arg broker_bind_address)"/>
       <param name="username" value="$(arg mqtt_username)"/>
-      <param name="password" value="$(arg mqtt_password)"/>
+      <param name="password_file" value="$(arg mqtt_password_file)"/>
       <param name="certfile" value="$(arg broker_certfile)"/>
       <param name="keyfile" value="$(arg broker_keyfile)"/>
       <param name="cafile" value="$(arg broker_cafile)"/>
@@ -98,7 +98,7 @@
       <param name="mqtt_port" value="$(arg mqtt_port)"/>
       <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
       <param name="mqtt_username" value="$(arg mqtt_username)"/>
-      <param name="mqtt_password" value="$(arg mqtt_password)"/>
+      <param name="mqtt_password_file" value="$(arg mqtt_password_file)"/>
       <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
       <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
       <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>
@@ -114,7 +114,7 @@
     <param name="mqtt_port" value="$(arg mqtt_port)"/>
     <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
     <param name="mqtt_username" value="$(arg mqtt_username)"/>
-    <param name="mqtt_password" value="$(arg mqtt_password)"/>
+    <param name="mqtt_password_file" value="$(arg mqtt_password_file)"/>
     <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
     <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
     <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>

@@ -1,11 +1,11 @@
 <launch>
   <!-- Only the MQTT broker of follow-me (mosquitto), e.g. on the robot while the vision program
-       runs on a laptop:  roslaunch workshop follow_me_broker.launch bind_address:=0.0.0.0 username:=... password:=...
+       runs on a laptop:  roslaunch workshop follow_me_broker.launch bind_address:=0.0.0.0 username:=... password_file:=...
        Bound to 127.0.0.1 by default. -->
   <arg name="port" default="1883"/>
   <arg name="bind_address" default="127.0.0.1"/>
   <arg name="username" default=""/>
-  <arg name="password" default=""/>
+  <arg name="password_file" default=""/>  <!-- file holding the password -->
   <arg name="certfile" default=""/>
   <arg name="keyfile" default=""/>
   <arg name="cafile" default=""/>
@@ -13,7 +13,7 @@
     <param name="port" value="$(arg port)"/>
     <param name="bind_address" value="$(arg bind_address)"/>
     <param name="username" value="$(arg username)"/>
-    <param name="password" value="$(arg password)"/>
+    <param name="password_file" value="$(arg password_file)"/>
     <param name="certfile" value="$(arg certfile)"/>
     <param name="keyfile" value="$(arg keyfile)"/>
     <param name="cafile" value="$(arg cafile)"/>

@@ -21,6 +21,7 @@ from std_msgs.msg import ColorRGBA, Float32, String
 from morbot_common.ros_params import get_param
 from workshop.follow_me import csv_log, protocol
 from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
+from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.lidar import LidarSectors
 from workshop.follow_me.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink
@@ -85,16 +86,29 @@ class AutonomousFollowerNode(object):
         rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
 
-        self.mqtt = MqttLink.from_params(
-            get_param, get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),
-            on_message=self._on_mqtt, on_status=self._on_mqtt_status)
+        self.intake = CommandIntake(
+            rate_per_s=get_param("~mqtt_rate_limit_per_s", 100.0, float, 0.0),
+            burst=get_param("~mqtt_rate_burst", 50, int, 1),
+            max_bytes=get_param("~mqtt_max_payload_bytes", protocol.MAX_PAYLOAD_BYTES, int, 64),
+            max_depth=get_param("~mqtt_max_depth", protocol.MAX_DEPTH, int, 1, 64),
+            report_period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
+        client_id = get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str)
+        self.mqtt = MqttLink.from_params(get_param, client_id, on_message=self._on_mqtt,
+                                         on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
+        # The e-stop path: its own connection, so a flood on robot/control cannot starve it.
+        self.estop_link = MqttLink.from_params(
+            get_param, client_id + "_estop", on_message=self._on_estop,
+            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead,
+            topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
+            qos_param="~mqtt_estop_qos")
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
+        self.estop_link.start()
         self._publish(self.core.step(time.monotonic()))
         self.control_timer = rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self._on_control)
         self.battery_timer = rospy.Timer(rospy.Duration(self.battery_period_s), self._on_battery)
-        rospy.loginfo("autonomous_follower ready: MQTT %s:%d topic %s, waiting for activate",
-                      self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+        rospy.loginfo("autonomous_follower ready: MQTT %s:%d topics %s and %s (e-stop), waiting for activate",
+                      self.mqtt.host, self.mqtt.port, self.mqtt.topic, self.estop_link.topic)
 
     # -- logging helpers ------------------------------------------------------------------
     def _log(self, level, key, text):
@@ -104,11 +118,37 @@ class AutonomousFollowerNode(object):
 
     # -- inputs --------------------------------------------------------------------------
     def _on_mqtt_status(self, text):
-        rospy.logwarn(text) if "lost" in text or "refused" in text else rospy.loginfo(text)
+        if any(word in text for word in ("lost", "refused", "dead", "error")):
+            rospy.logwarn(text)
+        else:
+            rospy.loginfo(text)
+
+    def _on_mqtt_dead(self, reason):
+        """A link's supervisor found its client dead or silent: stop the robot now."""
+        now = time.monotonic()
+        with self.lock:
+            changed, why = self.core.on_link_lost(reason)
+            out = self.core.step(now)
+        self._publish(out)
+        rospy.logwarn(why)
+
+    def _on_estop(self, payload):
+        """Any message on the e-stop topic is an emergency stop."""
+        now = time.monotonic()
+        with self.lock:
+            self.core.on_command(protocol.Command(protocol.EMERGENCY_STOP), now)
+            out = self.core.step(now)
+        self._publish(out)
+        self.cmd_log.write(t_s=now, command=protocol.EMERGENCY_STOP, angle_deg=None, accepted=True,
+                           note="on %s" % self.estop_link.topic)
+        self._log(rospy.logwarn, "estop topic", "EMERGENCY STOP on %s: stopped, latched until activate"
+                  % self.estop_link.topic)
 
     def _on_mqtt(self, payload):
         now = time.monotonic()
-        cmd = protocol.decode(payload)
+        cmd = self.intake.admit(payload, now)
+        if cmd is None:
+            return  # rate-limited: counted, reported by the control timer
         if isinstance(cmd, protocol.ProtocolError):
             kind = cmd.reason.split(":")[0].split(" ")[0:2]
             self._log(rospy.logwarn, "bad:" + " ".join(kind), "ignored MQTT message: " + cmd.reason)
@@ -155,6 +195,9 @@ class AutonomousFollowerNode(object):
             scan = self.core.scan if self.core.scan_fresh(now) else None
         self._publish(out)
         self._publish_status(out, scan, now)
+        dropped = self.intake.report(now)
+        if dropped:
+            rospy.logwarn(dropped)
         if "watchdog" in out.reason:
             rospy.logwarn(out.reason)
         elif out.reason.startswith(("obstacle", "no LiDAR")):
@@ -170,13 +213,18 @@ class AutonomousFollowerNode(object):
             reason=out.reason)
 
     def _publish_status(self, out, scan, now):
-        key = (out.state, self.mqtt.connected, out.led)
+        connected = self.mqtt.connected and self.estop_link.connected
+        key = (out.state, connected, out.led)
         if key == self._last_status_key and now - self._last_status_time_s < 1.0:
             return
         self._last_status_key, self._last_status_time_s = key, now
         d_front = scan.d_front_m if scan else None
         self.status_pub.publish(String(data=json.dumps({
-            "state": out.state, "mqtt_connected": self.mqtt.connected, "led": list(out.led),
+            "state": out.state, "mqtt_connected": connected, "led": list(out.led),
+            "mqtt_control_connected": self.mqtt.connected,
+            "mqtt_estop_connected": self.estop_link.connected,
+            "mqtt_restarts": self.mqtt.restarts + self.estop_link.restarts,
+            "mqtt_intake": self.intake.counts(),
             "vx_mps": out.vx_mps, "vy_mps": out.vy_mps, "wz_rad_s": out.wz_rad_s,
             "d_front_m": d_front if d_front is not None and math.isfinite(d_front) else None,
             "voltage_v": self.voltage_v, "reason": out.reason})))
@@ -220,6 +268,7 @@ class AutonomousFollowerNode(object):
         except rospy.ROSException:
             pass
         self.mqtt.stop()
+        self.estop_link.stop()
         self.cmd_log.close()
         self.control_log.close()
 

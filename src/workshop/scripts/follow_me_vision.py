@@ -20,6 +20,7 @@ from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
 from workshop.follow_me import protocol
+from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink
 from workshop.follow_me.tracker import Box
@@ -64,10 +65,22 @@ class FollowMeVisionNode(object):
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
+        self.intake = CommandIntake(
+            rate_per_s=get_param("~mqtt_rate_limit_per_s", 100.0, float, 0.0),
+            burst=get_param("~mqtt_rate_burst", 50, int, 1),
+            max_bytes=get_param("~mqtt_max_payload_bytes", protocol.MAX_PAYLOAD_BYTES, int, 64),
+            max_depth=get_param("~mqtt_max_depth", protocol.MAX_DEPTH, int, 1, 64),
+            report_period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.mqtt = MqttLink.from_params(get_param, self.client_id, on_message=self._on_mqtt,
-                                         on_status=lambda text: rospy.loginfo(text))
+                                         on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
+        self.estop_link = MqttLink.from_params(
+            get_param, self.client_id + "_estop", on_message=self._on_estop,
+            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead,
+            topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
+            qos_param="~mqtt_estop_qos")
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
+        self.estop_link.start()
         rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
                          self._on_image_size, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~detections_topic", "/detections/info", str), Detection2DArray,
@@ -89,6 +102,28 @@ class FollowMeVisionNode(object):
         if following and self.mqtt.publish(protocol.encode(protocol.STOP, source=self.client_id)):
             time.sleep(0.1)  # let paho's thread send it
         self.mqtt.stop()
+        self.estop_link.stop()
+
+    @staticmethod
+    def _on_mqtt_status(text):
+        if any(word in text for word in ("lost", "refused", "dead", "error")):
+            rospy.logwarn(text)
+        else:
+            rospy.loginfo(text)
+
+    def _on_mqtt_dead(self, reason):
+        """A link died: the robot side stops by its own watchdog; here, back to waiting so
+        that nothing is followed on stale state after the reconnect."""
+        with self.lock:
+            events = self.vision.on_external_command(protocol.DEACTIVATE, time.monotonic())
+        for e in events:
+            rospy.logwarn("MQTT link dead: " + e)
+
+    def _on_estop(self, _payload):
+        with self.lock:
+            events = self.vision.on_external_command(protocol.EMERGENCY_STOP, time.monotonic())
+        for e in events:
+            rospy.logwarn(e)
 
     def _log(self, level, key, text):
         line = self.throttle(key, text)
@@ -103,9 +138,9 @@ class FollowMeVisionNode(object):
                       % (list(msg.data),))
 
     def _on_mqtt(self, payload):
-        cmd = protocol.decode(payload)
-        if isinstance(cmd, protocol.ProtocolError) or cmd.source == self.client_id:
-            return  # the robot side logs bad messages; our own commands come back here too
+        cmd = self.intake.admit(payload, time.monotonic())
+        if cmd is None or isinstance(cmd, protocol.ProtocolError) or cmd.source == self.client_id:
+            return  # counted by the intake (the robot side logs each bad message); ours come back too
         with self.lock:
             events = self.vision.on_external_command(cmd.name, time.monotonic())
         for e in events:
@@ -135,6 +170,9 @@ class FollowMeVisionNode(object):
             self._log(rospy.logwarn, "no detections", "no /detections/info for %.1f s while following: stop"
                       % (now - last if last is not None else float("inf")))
             self.mqtt.publish(protocol.encode(protocol.STOP, source=self.client_id))
+        dropped = self.intake.report(now)
+        if dropped:
+            rospy.logwarn(dropped)
         self._publish_status()
 
     def _on_detections(self, msg):
@@ -165,7 +203,10 @@ class FollowMeVisionNode(object):
             "people": people,
             "collision_p": round(res.collision_p, 3) if res is not None else 0.0,
             "switch_p": round(res.switch_p, 3) if res is not None else 0.0,
-            "sent": self.sent, "mqtt_connected": self.mqtt.connected})))
+            "sent": self.sent,
+            "mqtt_connected": self.mqtt.connected and self.estop_link.connected,
+            "mqtt_restarts": self.mqtt.restarts + self.estop_link.restarts,
+            "mqtt_intake": self.intake.counts()})))
 
 
 def main():

@@ -9,6 +9,7 @@ mosquitto on a free 127.0.0.1 port, autonomous_follower and follow_me_vision nod
 - broker killed -> stopped within 3.5 s; after the broker restarts and activate, it follows again
 Figures are printed and written to $TEST_ARTIFACTS_DIR/follow_me/faults.txt.
 """
+import json
 import os
 import signal
 import subprocess
@@ -165,6 +166,35 @@ class FollowMeFaults(lib.CleanupOnFailedSetUp):
         notes = [r["note"] for r in rows if r["accepted"] == "0"]
         for _, expected in cases:
             self.assertTrue(any(expected in n for n in notes), expected)
+        self.deactivate()
+
+    def test_3d_nested_json_leaves_both_nodes_listening_and_the_next_emergency_stop_obeyed(self):
+        self.activate_and_wait_moving()
+        t_bad = time.monotonic()
+        bombs = [b"[" * 1100 + b"]" * 1100,                                  # ~2 KB, depth 1100
+                 b'{"command": "stop", "x": ' + b'{"a": ' * 600 + b"1" + b"}" * 601,
+                 b"[" * 4000]                                                 # unbalanced
+        for payload in bombs:
+            self.mqtt.send(payload)
+        line = self.rosout.wait_line("/autonomous_follower", "too deep", t_bad, timeout_s=3.0)
+        self.assertIsNotNone(line, "no log line for the nested JSON")
+        time.sleep(1.5)  # a supervisor check or two
+        for rec in (self.follower_status, self.vision_status):
+            status = lib.wait_status(rec, lambda s: s.get("mqtt_connected"), 2.0)
+            self.assertEqual(status.get("mqtt_restarts"), 0)  # no exception killed a client thread
+        _, m = self.cmd_vel.latest()
+        self.assertAlmostEqual(m.linear.x, 0.6, places=3)  # still following
+        self.assertEqual(json.loads(self.vision_status.latest()[1].data)["state"], "following")
+        t0 = self.mqtt.send("emergency_stop")
+        time.sleep(0.5)
+        dt = self.cmd_vel.first_zero_after(t0)
+        self.assertIsNotNone(dt)
+        figure("nested JSON, then emergency_stop -> zero /cmd_vel", dt, "s", 0.2)
+        self.assertLess(dt, 0.2)
+        # the vision node heard it too (back to waiting)
+        lib.wait_status(self.vision_status, lambda s: s["state"] == "waiting", 2.0)
+        self.assertTrue(self.follower.poll() is None and self.vision.poll() is None)
+        self.activate_and_wait_moving()
         self.deactivate()
 
     def test_3c_detector_silent_stops_the_robot_which_follows_again_when_it_returns(self):

@@ -137,6 +137,14 @@ class FollowerCore(object):
         self._motion = (name, cmd.angle_deg, now_s)
         return True, "%s %d deg" % (name, cmd.angle_deg)
 
+    def on_link_lost(self, reason):
+        """The MQTT link died (its supervisor says so): stop now. Following -> inactive (the
+        robot waits for a new activate); a latched emergency stop stays latched."""
+        if self.state == FOLLOWING:
+            self._enter(INACTIVE)
+            return True, "MQTT link lost (%s): stopped and deactivated" % reason
+        return False, "MQTT link lost (%s) while %s" % (reason, self.state)
+
     def _backward_confirmed(self, now_s):
         """The camera says "too close": is there something close where the camera looks?"""
         if not self.scan_fresh(now_s):

@@ -4,7 +4,10 @@
     {"command": "left" | "right" | "forward" | "backward", "angle": <int degrees>}
 
 decode() never raises: bad payloads come back as a ProtocolError value with a reason that is fit
-for a log line, so a node can log it and carry on. Extra keys are allowed (the vision node adds
+for a log line, so a node can log it and carry on. Before json.loads it refuses payloads larger
+than MAX_PAYLOAD_BYTES and JSON nested deeper than MAX_DEPTH (a command is one flat object):
+Python's JSON parser recurses once per level, so ~2 KB of `[[[[...` would otherwise raise
+RecursionError on the MQTT client's thread. Extra keys are allowed (the vision node adds
 "source" so that it can recognise its own messages), so the original workshop scripts, which read
 only "command" and "angle", keep working.
 """
@@ -12,6 +15,10 @@ import json
 import math
 
 DEFAULT_TOPIC = "robot/control"
+# The emergency-stop path: every message on this topic is an emergency stop, whatever its
+# payload. The nodes read it on a connection of its own, so a flood on robot/control (which
+# fills that connection's queue at the broker) cannot delay or drop it.
+ESTOP_TOPIC = "robot/estop"
 
 ACTIVATE = "activate"
 DEACTIVATE = "deactivate"
@@ -28,6 +35,10 @@ ALL_COMMANDS = PLAIN_COMMANDS + MOTION_COMMANDS
 
 # Largest angle the vision side can produce is atan(320 / 0.01) -> 90 degrees.
 MAX_ANGLE_DEG = 90
+
+# A real command is ~60 bytes and one level deep; these leave room for extra keys.
+MAX_PAYLOAD_BYTES = 4096
+MAX_DEPTH = 8
 
 
 class Command(object):
@@ -81,15 +92,48 @@ def _shorten(raw, limit=80):
     return text if len(text) <= limit else text[:limit] + "..."
 
 
-def decode(payload):
-    """JSON bytes/str -> Command, or ProtocolError(reason) for anything invalid."""
+def nesting_depth(text, limit):
+    """Deepest [ / { nesting in JSON text (brackets inside strings do not count), counting no
+    further than limit + 1: a linear scan without recursion, safe on any input."""
+    depth = deepest = 0
+    in_string = escaped = False
+    for ch in text:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            if depth > deepest:
+                deepest = depth
+                if deepest > limit:
+                    break
+        elif ch in "]}":
+            depth -= 1
+    return deepest
+
+
+def decode(payload, max_bytes=MAX_PAYLOAD_BYTES, max_depth=MAX_DEPTH):
+    """JSON bytes/str -> Command, or ProtocolError(reason) for anything invalid (too large:
+    reason starts with "too large", too deeply nested: "too deep")."""
+    size = len(payload)
+    if size > max_bytes:
+        return ProtocolError("too large: %d bytes (limit %d)" % (size, max_bytes))
     try:
         text = payload.decode("utf-8") if isinstance(payload, (bytes, bytearray)) else str(payload)
     except UnicodeDecodeError:
         return ProtocolError("payload is not UTF-8: %s" % _shorten(payload))
+    depth = nesting_depth(text, max_depth)
+    if depth > max_depth:
+        return ProtocolError("too deep: JSON nested more than %d levels: %s" % (max_depth, _shorten(text, 40)))
     try:
         data = json.loads(text)
-    except ValueError:
+    except (ValueError, RecursionError):
         return ProtocolError("malformed JSON: %s" % _shorten(text))
     if not isinstance(data, dict):
         return ProtocolError("JSON is not an object: %s" % _shorten(text))
