@@ -154,62 +154,96 @@ class FollowMeVision(object):
         return res
 
     def _follow(self, now_s, tracks, others, gesture_ids, res):
-        if self.target_id is None:
-            candidates = [t for t in tracks.values() if t.matched]
-            if not candidates:
-                if now_s - self._acquire_since_s > self.acquire_timeout_s:
-                    self._stop_following()
-                    res.commands.append((protocol.STOP, None))
-                    res.events.append("no person to follow after activate: back to waiting")
-                return
-            target = max(candidates, key=lambda t: t.box.w_px * t.box.h_px)
-            self.target_id = target.track_id
-            res.events.append("following person %d" % target.track_id)
+        """One frame while following, in order: pick the target (after an outside activate),
+        target gone -> abort, missing -> maybe re-acquire, deactivation gesture -> abort, target
+        switch -> abort, then either the missing-target steps or the seen-target steps."""
+        if not self._acquire_target(now_s, tracks, res):
+            return
         if self.target_id not in tracks:
-            self._stop_following()
-            res.commands.append((protocol.STOP, None))
-            res.events.append("target lost: stop, back to waiting")
+            self._abort(res, "target lost: stop, back to waiting")
             return
         target = tracks[self.target_id]
         if not target.matched:
             target = self._maybe_reacquire(now_s, target, tracks, res)
         if self.target_id in gesture_ids:
-            self._stop_following()
-            res.commands.append((protocol.STOP, None))
-            res.commands.append((protocol.DEACTIVATE, None))
-            res.events.append("deactivation gesture by the target: stop, back to waiting")
+            self._abort(res, "deactivation gesture by the target: stop, back to waiting", deactivate=True)
             return
+        if self._target_switched(target, tracks, res):
+            return
+        if target.matched:
+            self._follow_seen_target(now_s, target, tracks, others, res)
+        else:
+            self._follow_missing_target(now_s, res)
+
+    def _acquire_target(self, now_s, tracks, res):
+        """After an outside "activate" (no target yet): the most prominent person becomes the
+        target; nobody in view past acquire_timeout_s -> back to waiting. False: this frame
+        has nothing more to do."""
+        if self.target_id is not None:
+            return True
+        candidates = [t for t in tracks.values() if t.matched]
+        if not candidates:
+            if now_s - self._acquire_since_s > self.acquire_timeout_s:
+                self._abort(res, "no person to follow after activate: back to waiting")
+            return False
+        target = max(candidates, key=lambda t: t.box.w_px * t.box.h_px)
+        self.target_id = target.track_id
+        res.events.append("following person %d" % target.track_id)
+        return True
+
+    def _abort(self, res, event, deactivate=False):
+        """Back to waiting: "stop" (and "deactivate" when asked) to the robot, one event."""
+        self._stop_following()
+        res.commands.append((protocol.STOP, None))
+        if deactivate:
+            res.commands.append((protocol.DEACTIVATE, None))
+        res.events.append(event)
+
+    def _target_switched(self, target, tracks, res):
+        """The target-switch check: an actual switch aborts (True); a likely one warns."""
         switch_p, warn, switched = self.switch_monitor.update(target, tracks)
         res.switch_p = switch_p
         if switched:
-            self._stop_following()
-            res.commands.append((protocol.STOP, None))
-            res.events.append("target switch detected: abort, stop, back to waiting")
-            return
+            self._abort(res, "target switch detected: abort, stop, back to waiting")
+            return True
         if warn:
             res.events.append("warning: another person close to the target (switch p=%.2f)" % switch_p)
-        if not target.matched:
-            if self._missing_since_s is None:
-                self._missing_since_s = now_s
-            missing_s = now_s - self._missing_since_s
-            if missing_s < self.missing_stop_after_s:
-                return
-            side = self._search_side()
-            if side is not None and missing_s < self.missing_stop_after_s + self.search_max_s:
-                res.commands.append((side, self.search_angle_deg))
-                res.events.append("target not seen for %.1f s: turning %s, where it was last seen" % (
-                    missing_s, side))
-                return
-            last = self._missing_stop_sent_s
-            if last is None or now_s - last >= self.missing_stop_period_s - 1e-6:
-                self._missing_stop_sent_s = now_s
-                res.commands.append((protocol.STOP, None))
-                res.events.append("target not seen for %.1f s: stop until it is seen again" % missing_s)
+        return False
+
+    def _follow_missing_target(self, now_s, res):
+        """Target not seen this frame: nothing for missing_stop_after_s, then a search turn
+        towards where it was last seen (search_max_s), then "stop" every missing_stop_period_s."""
+        if self._missing_since_s is None:
+            self._missing_since_s = now_s
+        missing_s = now_s - self._missing_since_s
+        if missing_s < self.missing_stop_after_s:
             return
+        side = self._search_side()
+        if side is not None and missing_s < self.missing_stop_after_s + self.search_max_s:
+            res.commands.append((side, self.search_angle_deg))
+            res.events.append("target not seen for %.1f s: turning %s, where it was last seen" % (
+                missing_s, side))
+            return
+        last = self._missing_stop_sent_s
+        if last is None or now_s - last >= self.missing_stop_period_s - 1e-6:
+            self._missing_stop_sent_s = now_s
+            res.commands.append((protocol.STOP, None))
+            res.events.append("target not seen for %.1f s: stop until it is seen again" % missing_s)
+
+    def _follow_seen_target(self, now_s, target, tracks, others, res):
+        """Target seen: the collision check (stop or warn), then the command from its box."""
         self._missing_since_s = None
         self._missing_stop_sent_s = None
         self._last_seen_box = target.box
         res.target_box = target.box
+        if self._collision_stop(tracks, others, res):
+            return
+        cmd = self.rules.command_for(target.box, now_s)
+        if cmd is not None:
+            res.commands.append(cmd)
+
+    def _collision_stop(self, tracks, others, res):
+        """Another object (or person) likely in the way: True after sending "stop"."""
         obstacles = others + [t.box for tid, t in tracks.items()
                               if tid != self.target_id and t.matched]
         collision_p = max([collision_probability(b) for b in obstacles] or [0.0])
@@ -217,12 +251,10 @@ class FollowMeVision(object):
         if collision_p >= self.collision_stop_probability:
             res.commands.append((protocol.STOP, None))
             res.events.append("collision risk p=%.2f: stop" % collision_p)
-            return
+            return True
         if collision_p >= self.collision_warn_probability:
             res.events.append("warning: object close to the path (collision p=%.2f)" % collision_p)
-        cmd = self.rules.command_for(target.box, now_s)
-        if cmd is not None:
-            res.commands.append(cmd)
+        return False
 
     def _search_side(self):
         box = self._last_seen_box
