@@ -205,3 +205,26 @@ def test_none_driver_moves_nothing_and_logs_at_most_once_a_second():
     assert len(would) == 2
     assert "left=0.100 right=0.300" in would[0]
     assert core.driver.last == Command(0.2, 0.0, 0.1)
+
+
+def test_valid_and_nan_commands_alternating_at_1_khz_log_a_few_lines_not_thousands():
+    core, clock, log, published = make()
+    for i in range(10000):                   # 10 s at 1 kHz
+        clock.t += 0.001
+        if i % 2:
+            core.on_twist(float("nan"), 0.0, 0.0)
+        else:
+            core.on_twist(0.3, 0.0, 0.1)
+        core.tick()
+    assert core.rejected == 5000 and core.commands == 5000
+    print("%d log lines for 10 s of alternating valid/NaN commands" % len(log.lines))
+    assert log.count("info", "driving") <= 6      # once per 2 s at most
+    assert log.count("error", "non-finite") <= 6
+    assert len(log.lines) <= 12
+
+
+def test_start_zeroes_the_motors():
+    core, clock, log, published = make()
+    core.start()
+    assert published and published[-1] == STOP
+    assert log.count("info", "zeroed at start") == 1

@@ -6,7 +6,7 @@
   <arg name="port" default="/dev/ttyUSB0"/>      <!-- rosmaster / serial_lr -->
   <arg name="cmd_timeout" default="0.5"/>        <!-- s without /cmd_vel before the motors stop -->
   <arg name="config" default="$(find jetbot_control_node)/config/jetbot_controller.yaml"/>
-  <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" output="screen">
+  <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <param name="driver" value="$(arg driver)"/>
     <param name="port" value="$(arg port)"/>

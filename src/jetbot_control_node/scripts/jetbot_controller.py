@@ -116,6 +116,7 @@ def main():
     timeout_s = get_param("~cmd_timeout", 0.5, float, 0.05, 60.0)
     core = MotorController(driver, cmd_timeout_s=timeout_s, limits=limits, log=ros_log)
     rospy.on_shutdown(core.shutdown)   # runs while publishers still work: final stop goes out
+    core.start()                       # after a kill -9 and respawn: the wheels stop here
 
     def on_twist(msg):
         core.on_twist(msg.linear.x, msg.linear.y, msg.angular.z,

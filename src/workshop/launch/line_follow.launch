@@ -40,7 +40,7 @@
   </node>
 
   <group if="$(arg with_controller)">
-    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
   </group>

@@ -13,11 +13,11 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA, Float32, String
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.ros_params import get_param
 from workshop.follow_me import csv_log, protocol
 from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
@@ -75,7 +75,7 @@ class AutonomousFollowerNode(object):
             rospy.logerr("cannot write the CSV logs in %s (%s): running without them", log_dir, exc)
             self.cmd_log, self.control_log = csv_log.NullLog(), csv_log.NullLog()
 
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "/cmd_vel", str), Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "/cmd_vel", str))
         self.led_pub = rospy.Publisher(get_param("~led_topic", "/led", str), ColorRGBA, queue_size=1, latch=True)
         # State for teachers and tests: published on change and once a second (latched).
         self.status_pub = rospy.Publisher("~status", String, queue_size=2, latch=True)
@@ -242,9 +242,7 @@ class AutonomousFollowerNode(object):
 
     # -- outputs -------------------------------------------------------------------------
     def _publish(self, out):
-        twist = Twist()
-        twist.linear.x, twist.linear.y, twist.angular.z = out.vx_mps, out.vy_mps, out.wz_rad_s
-        self.cmd_pub.publish(twist)
+        self.cmd_pub.publish_twist(out.vx_mps, out.vy_mps, out.wz_rad_s)
         self._last_output = out
         now = time.monotonic()
         if out.led != self._last_led or now - self._last_led_time_s > 2.0:
@@ -262,8 +260,8 @@ class AutonomousFollowerNode(object):
         for timer in (getattr(self, "control_timer", None), getattr(self, "battery_timer", None)):
             if timer is not None:
                 timer.shutdown()
+        self.cmd_pub.stop_at_shutdown()
         try:
-            self.cmd_pub.publish(Twist())
             self._set_led(LED_OFF)
         except rospy.ROSException:
             pass

@@ -1,6 +1,8 @@
 """The controller core, ROS-free: Twist components in, sanitised commands to a driver out, with
 the deadman watchdog. jetbot_controller.py only wires ROS topics to these methods.
 
+    start()        zero the motors (a respawned controller must not leave the wheels turning
+                   on the last PWM or motion command its killed predecessor sent)
     on_twist(...)  a /cmd_vel message: NaN/inf -> rejected, motors stopped, throttled error;
                    else clamped to the limits and sent; feeds the watchdog
     tick()         call repeatedly; returns how long to sleep before the next call. Stops the
@@ -64,6 +66,12 @@ class MotorController(object):
         self.rejected = 0
         self.timeouts = 0
 
+    def start(self):
+        """Motors to zero at start-up."""
+        with self._lock:
+            self._stop()
+        self._log("info", "motors zeroed at start (driver %s)" % self.driver.name)
+
     # -- inputs -------------------------------------------------------------------------------
     def on_twist(self, linear_x, linear_y, angular_z, *others):
         """One /cmd_vel. `others`: the remaining Twist components (linear.z, angular.x,
@@ -84,7 +92,10 @@ class MotorController(object):
                 return None
             cmd = self.limits.apply(float(linear_x), float(linear_y), float(angular_z))
             if self.watchdog.feed(now):
-                self._log("info", "driving: /cmd_vel received (vx=%.3f vy=%.3f wz=%.3f)" % cmd)
+                # A change of state (stopped -> driving); throttled so that valid and NaN
+                # commands alternating fast give a line every few seconds, not one per message.
+                self._log("info", "driving: /cmd_vel received (vx=%.3f vy=%.3f wz=%.3f)" % cmd,
+                          key="driving", period_s=self._error_period_s)
             self.current = cmd
             self.commands += 1
             self.driver.set_command(cmd)
