@@ -14,13 +14,14 @@ Figures are printed and written to $TEST_ARTIFACTS_DIR/follow_me/flood.txt.
 """
 import json
 import os
+import socket
 import statistics
+import struct
 import subprocess
 import sys
 import threading
 import time
 
-import paho.mqtt.client as mqtt
 import psutil
 
 import rospy
@@ -35,6 +36,7 @@ from workshop.follow_me.broker import free_port, port_open  # noqa: E402
 from workshop.follow_me.mqtt_link import MqttLink  # noqa: E402
 
 TRIES = 20
+CONTROL_TRIES = 5
 FLOOD = 20000
 USER, PASSWORD = "robot", "flood-test-%d" % os.getpid()
 FIGURES = []
@@ -46,38 +48,74 @@ def figure(name, value, unit, limit=None):
     print("[figure] " + line, flush=True)
 
 
-class Flooder(object):
-    """A plain paho client that queues FLOOD QoS-1 messages at once (no in-flight cap)."""
+def _remaining_length(n):
+    out = bytearray()
+    while True:
+        byte, n = n % 128, n // 128
+        out.append(byte | (0x80 if n else 0))
+        if not n:
+            return bytes(out)
 
-    def __init__(self, port):
+
+def _field(data):
+    return struct.pack("!H", len(data)) + data
+
+
+class Flooder(object):
+    """An MQTT 3.1.1 client on a plain socket that writes FLOOD QoS-1 PUBLISH packets in one go
+    (as fast as the socket takes them) and counts the broker's PUBACKs on a reader thread."""
+
+    def __init__(self, port, n, topic, payload):
         self.acked = 0
         self.done = threading.Event()
-        self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id="flooder_%d" % os.getpid())
-        self.client.username_pw_set(USER, PASSWORD)
-        self.client.max_inflight_messages_set(0)
-        self.client.max_queued_messages_set(0)
-        self.client.on_publish = self._on_publish
-        connected = threading.Event()
-        self.client.on_connect = lambda *a: connected.set()
-        self.client.connect("127.0.0.1", port)
-        self.client.loop_start()
-        if not connected.wait(10.0):
-            raise RuntimeError("flooder could not connect")
+        self._target = 0
+        self.sock = socket.create_connection(("127.0.0.1", port), timeout=10.0)
+        body = (_field(b"MQTT") + b"\x04" + b"\xc2" + struct.pack("!H", 60)
+                + _field(("flooder_%d" % os.getpid()).encode()) + _field(USER.encode())
+                + _field(PASSWORD.encode()))
+        self.sock.sendall(b"\x10" + _remaining_length(len(body)) + body)
+        connack = self.sock.recv(4)
+        if len(connack) != 4 or connack[0] != 0x20 or connack[3] != 0:
+            raise RuntimeError("flooder login refused: %r" % connack)
+        self.sock.settimeout(None)
+        packets = []
+        for mid in range(1, n + 1):
+            var = _field(topic.encode()) + struct.pack("!H", mid) + payload
+            packets.append(b"\x32" + _remaining_length(len(var)) + var)
+        self.burst = b"".join(packets)
+        self.n = n
+        self._closed = False
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
 
-    def _on_publish(self, client, userdata, mid, reason_code, properties):
-        self.acked += 1
-        if self.acked >= self._target:
-            self.done.set()
+    def _read(self):
+        buf = b""
+        while not self._closed:
+            try:
+                chunk = self.sock.recv(65536)
+            except OSError:
+                return
+            if not chunk:
+                return
+            buf += chunk
+            whole = len(buf) // 4 * 4          # PUBACK: 40 02 id id
+            self.acked += sum(1 for i in range(0, whole, 4) if buf[i] == 0x40)  # all we get
+            buf = buf[whole:]
+            if self.acked >= self._target:
+                self.done.set()
 
-    def flood(self, n, payload):
+    def flood(self):
         self.done.clear()
-        self._target = self.acked + n
-        for _ in range(n):
-            self.client.publish(protocol.DEFAULT_TOPIC, payload, qos=1)
+        self._target = self.acked + self.n
+        self.sock.sendall(self.burst)
 
     def stop(self):
-        self.client.disconnect()
-        self.client.loop_stop()
+        self._closed = True
+        try:
+            self.sock.sendall(b"\xe0\x00")  # DISCONNECT
+        except OSError:
+            pass
+        self.sock.close()
 
 
 class FollowMeFlood(lib.CleanupOnFailedSetUp):
@@ -109,7 +147,7 @@ class FollowMeFlood(lib.CleanupOnFailedSetUp):
         cls.control = cls._link(protocol.DEFAULT_TOPIC, "vision")
         cls.estop = cls._link(protocol.ESTOP_TOPIC, "teacher")
         cls.vision = lib.Periodic(lambda: cls.control.publish(protocol.encode("forward", 0)), 10.0)
-        cls.flooder = Flooder(cls.port)
+        cls.flooder = Flooder(cls.port, FLOOD, protocol.DEFAULT_TOPIC, protocol.encode("forward", 0))
         lib.wait_status(cls.status, lambda s: s.get("mqtt_connected"), 30.0)
 
     @classmethod
@@ -162,12 +200,11 @@ class FollowMeFlood(lib.CleanupOnFailedSetUp):
 
     def test_2_emergency_stop_lands_20_of_20_times_under_a_20k_flood(self):
         latencies, publish_s = [], []
-        flood_payload = protocol.encode("forward", 0)
         t_start = time.monotonic()
         for i in range(TRIES):
             self.activate_and_wait_moving()
             t0 = time.monotonic()
-            self.flooder.flood(FLOOD, flood_payload)
+            self.flooder.flood()
             publish_s.append(time.monotonic() - t0)
             time.sleep(max(0.0, t0 + 0.2 - time.monotonic()))
             t_stop = time.monotonic()
@@ -184,12 +221,30 @@ class FollowMeFlood(lib.CleanupOnFailedSetUp):
             moving = [m for t, m in self.cmd_vel.since(t_stop + latency + 0.05) if lib.twist_moving(m)]
             self.assertEqual(moving, [], "try %d: moved while the emergency stop was latched" % (i + 1))
         wall_s = time.monotonic() - t_start
+        # For comparison, the same attack with the stop on robot/control (the original path):
+        # it shares the flooded queue at the broker. Measured, not asserted.
+        landed_on_control = 0
+        for i in range(CONTROL_TRIES):
+            self.control.publish(protocol.encode("activate"))
+            self.activate_and_wait_moving()
+            t0 = time.monotonic()
+            self.flooder.flood()
+            time.sleep(max(0.0, t0 + 0.2 - time.monotonic()))
+            t_stop = time.monotonic()
+            self.control.publish(protocol.encode("emergency_stop"))
+            if self.cmd_vel.wait_for(lambda m: not lib.twist_moving(m), 1.0) is not None:
+                landed_on_control += 1
+            self.assertTrue(self.flooder.done.wait(20.0))
+            time.sleep(0.3)
+            self.estop.publish(b"{}")  # whatever happened: stopped for the next try
+        figure("for comparison: e-stops on robot/control that landed within 1 s", landed_on_control,
+               "of %d" % CONTROL_TRIES)
         figure("e-stops delivered under a %d-message flood" % FLOOD, len(latencies), "of %d" % TRIES)
-        figure("flood: time to queue %d QoS-1 messages (median)" % FLOOD, statistics.median(publish_s), "s")
+        figure("flood: time to write %d QoS-1 messages (median)" % FLOOD, 1000 * statistics.median(publish_s), "ms")
         figure("e-stop latency under flood, median", statistics.median(latencies), "s")
         figure("e-stop latency under flood, max", max(latencies), "s")
         figure("e-stop latency under flood, min", min(latencies), "s")
-        figure("flood tries wall time", wall_s, "s")
+        figure("flood tries wall time (robot/estop, %d tries)" % TRIES, wall_s, "s")
         self.assertEqual(len(latencies), TRIES)
         self.assertLess(max(latencies), 1.0)
         # the drops were logged with counts, by the follower's intake and by the broker node
