@@ -206,3 +206,17 @@ def test_unknown_parameter_is_refused():
     with pytest.raises(TypeError):
         FollowerParams(linear_speed=1.0)
     assert FollowerParams(linear_speed_mps=0.3).linear_speed_mps == 0.3
+
+
+def test_a_dead_mqtt_link_stops_and_deactivates_but_keeps_an_emergency_stop_latched():
+    core = active_core()
+    assert drive(core, "forward", 0, 0.1).vx_mps > 0
+    changed, why = core.on_link_lost("the MQTT client thread has died")
+    out = core.step(0.15)
+    assert changed and "stopped and deactivated" in why
+    assert out.is_zero and core.state == fl.INACTIVE and out.led == fl.LED_BLUE
+    assert not core.on_command(Command("forward", 0), 0.2)[0]  # needs a new activate
+    core = active_core()
+    core.on_command(Command("emergency_stop"), 0.1)
+    changed, _ = core.on_link_lost("silent")
+    assert not changed and core.state == fl.EMERGENCY
