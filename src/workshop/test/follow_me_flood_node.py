@@ -259,6 +259,29 @@ class FollowMeFlood(lib.CleanupOnFailedSetUp):
         self.assertGreater(counts["rate_limited"], 0)
         self.assertTrue(self.follower.poll() is None and self.broker.poll() is None)
 
+    def test_3_a_flood_kept_up_for_7_s_neither_trips_the_link_supervisor_nor_blocks_the_stop(self):
+        self.activate_and_wait_moving()
+        t0 = time.monotonic()
+        bursts = 0
+        while time.monotonic() - t0 < 7.0:  # longer than the supervisor's 5 s silence limit
+            self.flooder.flood()
+            bursts += 1
+            self.assertTrue(self.flooder.done.wait(10.0), "the broker did not ack the flood")
+            status = json.loads(self.status.latest()[1].data)
+            self.assertTrue(status["mqtt_connected"], status)
+        t_stop = time.monotonic()
+        self.flooder.flood()
+        self.estop.publish(b"")  # an empty message is a stop too
+        self.cmd_vel.wait_for(lambda m: not lib.twist_moving(m), 2.0)
+        latency = self.cmd_vel.first_zero_after(t_stop)
+        self.assertIsNotNone(latency, "no stop after the sustained flood")
+        figure("sustained flood: bursts of %d in %.1f s" % (FLOOD, t_stop - t0), bursts, "bursts")
+        figure("sustained flood: e-stop latency", latency, "s")
+        self.assertTrue(self.flooder.done.wait(10.0))
+        status = lib.wait_status(self.status, lambda s: s["state"] == "emergency_stop", 2.0)
+        self.assertEqual(status["mqtt_restarts"], 0, "the supervisor took a flood for a dead link")
+        self.assertEqual([m for m in self.rosout.lines_from("/autonomous_follower", t0) if "dead" in m], [])
+
 
 if __name__ == "__main__":
     rostest.rosrun("workshop", "follow_me_flood", FollowMeFlood)

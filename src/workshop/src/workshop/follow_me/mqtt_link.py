@@ -12,7 +12,8 @@ Hardening against hostile input and a stuck client:
   per kind of error with a count) instead of killing paho's network thread;
 - a supervisor thread (supervise=True) checks every check_period_s that paho's thread is alive
   and that the link still hears itself: it publishes a small heartbeat to its own health topic
-  (follow_me/health/<client id>) and expects it back within silent_timeout_s. A dead or silent
+  (follow_me/health/<client id>) and expects it (or any other message) back within
+  silent_timeout_s. A dead or silent
   thread makes `connected` False at once, calls on_dead(reason) (the follower stops the robot)
   and replaces the paho client with a fresh one, which connects and subscribes again.
 """
@@ -231,8 +232,10 @@ class MqttLink(object):
                 self.host, self.port, reason_code))
 
     def _on_message(self, client, userdata, message):
+        # Any message shows the thread is alive and reading: under a flood that fills this
+        # client's queue at the broker the heartbeat itself may be dropped, the flood is not.
+        self._heard_s = time.monotonic()
         if message.topic == self.health_topic:
-            self._heard_s = time.monotonic()
             return
         if self._on_message_cb is None:
             return
