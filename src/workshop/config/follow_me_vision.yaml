@@ -41,3 +41,12 @@ image_size_topic: image_size
 mqtt_qos: 1
 mqtt_reconnect_min_s: 0.5
 mqtt_reconnect_max_s: 2.0
+# --- MQTT hardening (docs/security.md) ----------------------------------------------------
+mqtt_estop_topic: robot/estop    # every message here is an emergency stop (read on its own connection)
+mqtt_estop_qos: 1
+mqtt_max_payload_bytes: 4096     # larger payloads are refused before parsing
+mqtt_max_depth: 8                # JSON nested deeper is refused before parsing (a command is 1 level)
+mqtt_rate_limit_per_s: 100.0     # messages decoded per second (0: no limit); emergency_stop always passes
+mqtt_rate_burst: 50              # ... arriving at once
+mqtt_silent_timeout_s: 5.0       # a client that has heard nothing (not even its heartbeat) this long is replaced
+mqtt_password_file: ""           # file with the password on its first line (with mqtt_username); never the password itself
