@@ -12,9 +12,9 @@ config/face_control.yaml. No face in a message, malformed messages, or no messag
 import threading
 
 import rospy
-from geometry_msgs.msg import Twist
 from std_msgs.msg import Int32MultiArray
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.ros_params import get_param
 from posenet.msg import Pose2DArray
 from workshop.face_control_law import (FACE_KEYPOINTS, FaceControlLaw, FaceControlParams,
@@ -57,7 +57,7 @@ class FaceControlNode:
         self._active = None
         self._last_msg_s = None
         self._stale_logged = False
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "cmd_vel", str), Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "cmd_vel", str))
         rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self.on_image_size, queue_size=1, tcp_nodelay=True)
         self.pose_topic = get_param("~pose_topic", "pose_estimations/info", str)
@@ -74,9 +74,7 @@ class FaceControlNode:
                       "on" if self.compensate else "off")
 
     def publish(self, angular_z, now_s):
-        msg = Twist()
-        msg.angular.z = float(angular_z)
-        self.cmd_pub.publish(msg)
+        self.cmd_pub.publish(0.0, angular_z)
         self.predictor.record(now_s, angular_z)
 
     def on_image_size(self, msg):
@@ -160,10 +158,7 @@ class FaceControlNode:
             self._stale_logged = True
 
     def shutdown(self):
-        try:
-            self.cmd_pub.publish(Twist())
-        except Exception:  # the publisher may already be closed at shutdown
-            pass
+        self.cmd_pub.stop_at_shutdown()
 
 
 def main():

@@ -142,7 +142,8 @@ class MqttLink(object):
 
     @property
     def connected(self):
-        return self._connected.is_set() and self._healthy
+        """Connected, and the client thread alive and not found silent by the supervisor."""
+        return self._connected.is_set() and self._healthy and self._thread_alive()
 
     def wait_connected(self, timeout_s):
         deadline = time.monotonic() + timeout_s
