@@ -24,7 +24,7 @@ from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, Follow
 from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.lidar import LidarSectors
 from workshop.follow_me.log_throttle import LogThrottle
-from workshop.follow_me.mqtt_link import MqttLink
+from workshop.follow_me.mqtt_link import MqttLink, is_trouble
 
 # Every FollowerParams field is a private ROS parameter of the same name (config/autonomous_follower.yaml).
 _FOLLOWER_PARAMS = tuple(vars(FollowerParams()))
@@ -86,12 +86,7 @@ class AutonomousFollowerNode(object):
         rospy.Subscriber(get_param("~voltage_topic", "voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~odom_topic", "odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
 
-        self.intake = CommandIntake(
-            rate_per_s=get_param("~mqtt_rate_limit_per_s", 100.0, float, 0.0),
-            burst=get_param("~mqtt_rate_burst", 50, int, 1),
-            max_bytes=get_param("~mqtt_max_payload_bytes", protocol.MAX_PAYLOAD_BYTES, int, 64),
-            max_depth=get_param("~mqtt_max_depth", protocol.MAX_DEPTH, int, 1, 64),
-            report_period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.intake = CommandIntake.from_params(get_param)
         client_id = get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str)
         self.mqtt = MqttLink.from_params(get_param, client_id, on_message=self._on_mqtt,
                                          on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
@@ -118,16 +113,13 @@ class AutonomousFollowerNode(object):
 
     # -- inputs --------------------------------------------------------------------------
     def _on_mqtt_status(self, text):
-        if any(word in text for word in ("lost", "refused", "dead", "error")):
-            rospy.logwarn(text)
-        else:
-            rospy.loginfo(text)
+        (rospy.logwarn if is_trouble(text) else rospy.loginfo)(text)
 
     def _on_mqtt_dead(self, reason):
         """A link's supervisor found its client dead or silent: stop the robot now."""
         now = time.monotonic()
         with self.lock:
-            changed, why = self.core.on_link_lost(reason)
+            _, why = self.core.on_link_lost(reason)
             out = self.core.step(now)
         self._publish(out)
         rospy.logwarn(why)

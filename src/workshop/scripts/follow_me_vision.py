@@ -22,7 +22,7 @@ from morbot_common.ros_params import get_param
 from workshop.follow_me import protocol
 from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.log_throttle import LogThrottle
-from workshop.follow_me.mqtt_link import MqttLink
+from workshop.follow_me.mqtt_link import MqttLink, is_trouble
 from workshop.follow_me.tracker import Box
 from workshop.follow_me.vision import FollowMeVision
 
@@ -65,12 +65,7 @@ class FollowMeVisionNode(object):
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
-        self.intake = CommandIntake(
-            rate_per_s=get_param("~mqtt_rate_limit_per_s", 100.0, float, 0.0),
-            burst=get_param("~mqtt_rate_burst", 50, int, 1),
-            max_bytes=get_param("~mqtt_max_payload_bytes", protocol.MAX_PAYLOAD_BYTES, int, 64),
-            max_depth=get_param("~mqtt_max_depth", protocol.MAX_DEPTH, int, 1, 64),
-            report_period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.intake = CommandIntake.from_params(get_param)
         self.mqtt = MqttLink.from_params(get_param, self.client_id, on_message=self._on_mqtt,
                                          on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
         self.estop_link = MqttLink.from_params(
@@ -106,10 +101,7 @@ class FollowMeVisionNode(object):
 
     @staticmethod
     def _on_mqtt_status(text):
-        if any(word in text for word in ("lost", "refused", "dead", "error")):
-            rospy.logwarn(text)
-        else:
-            rospy.loginfo(text)
+        (rospy.logwarn if is_trouble(text) else rospy.loginfo)(text)
 
     def _on_mqtt_dead(self, reason):
         """A link died: the robot side stops by its own watchdog; here, back to waiting so

@@ -44,6 +44,16 @@ class CommandIntake(object):
         self._window_received = 0
         self._window_start_s = clock()
 
+    @classmethod
+    def from_params(cls, get_param):
+        """From the nodes' ~mqtt_* intake parameters (get_param as in MqttLink.from_params)."""
+        return cls(
+            rate_per_s=get_param("~mqtt_rate_limit_per_s", 100.0, float, 0.0),
+            burst=get_param("~mqtt_rate_burst", 50, int, 1),
+            max_bytes=get_param("~mqtt_max_payload_bytes", protocol.MAX_PAYLOAD_BYTES, int, 64),
+            max_depth=get_param("~mqtt_max_depth", protocol.MAX_DEPTH, int, 1, 64),
+            report_period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
+
     def _take_token(self, now_s):
         if self.rate_per_s <= 0.0:
             return True

@@ -38,6 +38,11 @@ def read_password_file(path):
         return f.readline().rstrip("\r\n")
 
 
+def is_trouble(status_text):
+    """True for on_status lines that deserve a warning (lost, refused, dead, handler error)."""
+    return any(word in status_text for word in ("lost", "refused", "dead", "error", "ignored"))
+
+
 class MqttLink(object):
     """on_message(payload_bytes) is called on paho's thread for each message on `topic`
     (only when subscribe=True). on_status(text) gets connection changes and handler errors for
