@@ -245,3 +245,20 @@ def test_the_generated_config_limits_size_queues_and_connections(broker):
     finally:
         sub.stop()
         pub.stop()
+
+
+def test_the_drop_monitor_reports_each_increase_of_the_brokers_count_once():
+    from workshop.follow_me.broker import DropMonitor
+    lines, now = [], [10.0]
+    mon = DropMonitor(lines.append, clock=lambda: now[0])
+    mon.update(120)            # the count when the monitor connects: the baseline
+    now[0] = 11.0
+    mon.update(120)
+    assert lines == []
+    now[0] = 12.0
+    mon.update(19000)
+    assert len(lines) == 1 and "dropped 18880 messages in the last 1.0 s (total 19000)" in lines[0]
+    assert "limit 100 queued messages per client" in lines[0]
+    now[0] = 13.0
+    mon.update(5)              # the broker restarted: its count starts again
+    assert len(lines) == 2 and "dropped 5 messages" in lines[1]
