@@ -81,3 +81,10 @@ def test_too_deep_and_too_large_are_counted_by_kind():
     line = intake.report(clock.t)
     assert "3 of 3 messages dropped" in line
     assert "too large 1" in line and "too deep 1" in line and "invalid 1" in line
+
+
+def test_text_payloads_are_handled_like_bytes():
+    intake = CommandIntake(rate_per_s=1.0, burst=1)
+    assert intake.admit('{"command": "stop"}', 0.0) == protocol.Command("stop")
+    assert intake.admit('{"command": "stop"}', 0.0) is None
+    assert intake.admit('{"command": "emergency_stop"}', 0.0) == protocol.Command("emergency_stop")

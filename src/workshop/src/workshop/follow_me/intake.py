@@ -70,6 +70,8 @@ class CommandIntake(object):
         self._window[kind] += 1
 
     def admit(self, payload, now_s):
+        if isinstance(payload, str):
+            payload = payload.encode("utf-8", "replace")
         self.received += 1
         self._window_received += 1
         if not self._take_token(now_s) and _ESTOP_MARK not in bytes(payload[:self.max_bytes]):
