@@ -75,13 +75,25 @@ class RosoutWatcher(object):
         return [text for level, name, text in self.lines if level >= Log.ERROR and name == node]
 
 
-def node_pid(node_name):
-    """Process id of a running ROS node, from its XML-RPC API."""
-    uri = rosnode.get_api_uri(rosgraph.Master("/controller_test"), node_name)
+def node_pid(node_name, skip_cache=False):
+    """Process id of a running ROS node, from its XML-RPC API (skip_cache: ask the master for
+    the node's address again, e.g. after a respawn)."""
+    uri = rosnode.get_api_uri(rosgraph.Master("/controller_test"), node_name, skip_cache=skip_cache)
     code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/controller_test")
     if code != 1:
         raise RuntimeError("getPid failed for %s" % node_name)
     return pid
+
+
+def wait_for_new_pid(node_name, old_pid, timeout_s=10.0):
+    """The pid of node_name once it is a process other than old_pid (respawned), or None."""
+    def new():
+        try:
+            pid = node_pid(node_name, skip_cache=True)
+        except Exception:
+            return None
+        return pid if pid != old_pid else None
+    return wait_for(new, timeout_s, 0.05)
 
 
 def wait_for_node(node_name, timeout_s=15.0):

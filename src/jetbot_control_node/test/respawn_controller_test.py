@@ -8,16 +8,13 @@ import signal
 import threading
 import time
 import unittest
-import xmlrpc.client
 
-import rosgraph
-import rosnode
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Bool
 
-from controller_test_helpers import node_pid, wait_for, wait_for_node
+from controller_test_helpers import node_pid, wait_for, wait_for_new_pid, wait_for_node
 from morbot_common.cmd_vel import CmdVelPublisher
 
 
@@ -77,15 +74,7 @@ class RespawnTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: any(not c for t, c in self.connected if t >= t_kill), 3.0),
                         "no cmd_vel_connected False after the kill")
         # back: a new process, motors zeroed at its start before it drives again
-        def new_pid():
-            try:  # skip rosnode's URI cache: the respawned node has a new one
-                uri = rosnode.get_api_uri(rosgraph.Master("/controller_test"), "/jetbot_controller",
-                                          skip_cache=True)
-                _, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/controller_test")
-            except Exception:
-                return None
-            return pid if pid != old_pid else None
-        pid = wait_for(new_pid, 10.0, 0.05)
+        pid = wait_for_new_pid("/jetbot_controller", old_pid)
         self.assertTrue(pid, "jetbot_controller was not respawned")
         calls = lambda: [e for e in motor_calls(self.path, t_kill) if e["call"] == "set_motors"]  # noqa: E731
         self.assertTrue(wait_for(calls, 10.0), "the respawned controller never set the motors")

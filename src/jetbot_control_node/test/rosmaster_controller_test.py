@@ -18,7 +18,7 @@ from sensor_msgs.msg import BatteryState
 from std_msgs.msg import ColorRGBA, Float32, UInt16
 
 from controller_test_helpers import (CmdVelPublisher, RosoutWatcher, node_pid, twist, wait_for,
-                                     wait_for_node)
+                                     wait_for_new_pid, wait_for_node)
 from jetbot_control_node import rosmaster_protocol as rp
 from morbot_common.testing import terminate_group
 
@@ -184,6 +184,26 @@ class RosmasterControllerTest(unittest.TestCase):
         seq = [e["hex"] for e in self.board.frames(t_term)]
         self.assertIn(STOP_HEX, seq)
         self.assertLess(seq.index(STOP_HEX), seq.index(lights_off))
+
+    def test_8_kill_9_the_launch_file_respawns_the_controller_and_its_first_frame_is_a_stop(self):
+        # After test 7's SIGTERM the launch file has already started a new controller.
+        pid = wait_for_new_pid("/jetbot_controller", None, 10.0)
+        self.assertTrue(pid, "no controller running")
+        self.cmd.drive(twist(0.5, 0.0, 0.0))
+        t0 = time.monotonic()
+        motion = rp.encode_motion(1, 0.5, 0, 0).hex()
+        self.assertTrue(wait_for(lambda: self.board.first_frame(motion, t0), 10.0), "not driving")
+        t_kill = time.monotonic()
+        os.kill(pid, signal.SIGKILL)   # no shutdown hook runs: the board keeps the last MOTION
+        self.assertTrue(wait_for_new_pid("/jetbot_controller", pid, 10.0), "not respawned")
+        frames = wait_for(lambda: self.board.frames(t_kill), 10.0)
+        self.assertTrue(frames, "the respawned controller sent nothing")
+        print("[figure] kill -9 -> respawned controller's first frame (%s) after %.2f s (limit 3 s)"
+              % ("stop" if frames[0]["hex"] == STOP_HEX else frames[0]["hex"], frames[0]["t"] - t_kill))
+        self.assertEqual(frames[0]["hex"], STOP_HEX)
+        self.assertLess(frames[0]["t"] - t_kill, 3.0)
+        self.assertTrue(wait_for(lambda: self.board.first_frame(motion, frames[0]["t"]), 5.0),
+                        "did not drive again")
 
 
 if __name__ == "__main__":
