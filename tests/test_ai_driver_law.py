@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+from morbot_common.stop_reason import StopReason
 from workshop.ai_driver_law import Candidate, FollowLeaderLaw
 
 W, H = 640, 480
@@ -26,7 +27,7 @@ def test_the_original_formulas_give_the_original_numbers():
     # error = 420 - 320 = 100 px -> angular = -0.05; bbox 150 px vs desired 256 px -> +0.0954
     assert cmd.angular_z == pytest.approx(-0.05)
     assert cmd.linear_x == pytest.approx(0.0009 * (256 - 150))
-    assert cmd.reason == "following"
+    assert cmd.reason is StopReason.DRIVING
 
 
 def test_target_right_of_centre_turns_clockwise_and_a_far_target_drives_forward():
@@ -59,7 +60,7 @@ def test_no_image_size_yet_stops_instead_of_using_width_zero():
     law = FollowLeaderLaw()
     cmd = law.update([person(cx=500, size_x=100)], 1.0)
     assert (cmd.linear_x, cmd.angular_z, cmd.target) == (0.0, 0.0, None)
-    assert "image size" in cmd.reason
+    assert cmd.reason is StopReason.NO_IMAGE_SIZE
     assert law.set_image_size(0, 480) is False and law.set_image_size(float("nan"), 480) is False
     assert law.update([person(cx=500, size_x=100)], 1.0).linear_x == 0.0
 
@@ -69,7 +70,7 @@ def test_no_matching_detection_stops_and_other_classes_are_ignored():
     assert law.update([], 1.0)[:2] == (0.0, 0.0)
     dog = person(cx=500, size_x=100, class_id=18)
     cmd = law.update([dog], 1.1)
-    assert cmd[:3] == (0.0, 0.0, None) and "no target" in cmd.reason
+    assert cmd[:3] == (0.0, 0.0, None) and cmd.reason is StopReason.NO_TARGET
     law_dog = original_law()
     law_dog.target_id = 18
     assert law_dog.update([dog], 1.2).angular_z < 0
@@ -104,7 +105,7 @@ def test_stale_detections_stop_the_robot():
     fresh = law.update([person(cx=500, size_x=100)], now_s=10.0, stamp_s=9.8)
     assert fresh.angular_z != 0.0
     stale = law.update([person(cx=500, size_x=100)], now_s=10.0, stamp_s=9.2)
-    assert stale[:2] == (0.0, 0.0) and "old" in stale.reason
+    assert stale[:2] == (0.0, 0.0) and stale.reason is StopReason.STALE_INPUT
     assert law.timed_out(None, 10.0)
     assert not law.timed_out(9.7, 10.0) and law.timed_out(9.4, 10.0)
 

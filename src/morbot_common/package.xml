@@ -11,5 +11,7 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>std_srvs</depend>
   <test_depend>rostest</test_depend>
 </package>

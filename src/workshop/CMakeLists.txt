@@ -1,8 +1,14 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(workshop)
 
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs geometry_msgs vision_msgs posenet)
+find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs geometry_msgs vision_msgs posenet
+  dynamic_reconfigure)
 catkin_python_setup()
+
+# cfg/*.cfg: the one declaration of each node's tunable parameters (name, type, default, range,
+# unit); generates workshop.cfg.<Name>Config for the nodes' dynamic_reconfigure servers.
+generate_dynamic_reconfigure_options(
+  cfg/AIDriver.cfg cfg/SegDrive.cfg cfg/FaceControl.cfg cfg/LineFollow.cfg cfg/LineFollowWithDetection.cfg)
 
 catkin_package()
 

@@ -14,6 +14,8 @@
   <depend>vision_msgs</depend>
   <depend>posenet</depend>
   <depend>morbot_common</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>std_srvs</depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-paho-mqtt</exec_depend>
   <exec_depend>mosquitto</exec_depend>
@@ -24,5 +26,4 @@
   <exec_depend>camera_publish</exec_depend>
   <exec_depend>web_video_server</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>std_srvs</test_depend>
 </package>

@@ -28,11 +28,14 @@ Fixed against the original workshop script (which kept the same interface):
 import collections
 import math
 
+from morbot_common.stop_reason import StopReason
+
 # One detection as the law sees it: class id, score 0..1, box centre and size in image pixels.
 Candidate = collections.namedtuple("Candidate", "class_id score center_x_px center_y_px size_x_px size_y_px")
 
-# What the law decided: the command, the chosen target (or None) and a short reason for logs.
-Command = collections.namedtuple("Command", "linear_x angular_z target reason")
+# What the law decided: the command, the chosen target (or None), why (a StopReason,
+# StopReason.DRIVING while following) and a detail for the log line.
+Command = collections.namedtuple("Command", "linear_x angular_z target reason detail")
 
 # The constants of the original workshop script.
 ORIGINAL_ANGULAR_GAIN = 0.0005   # per px of horizontal error
@@ -151,15 +154,15 @@ class FollowLeaderLaw:
         stamp_s: the detection's image stamp (s), or None/0 when unknown.
         """
         if self.image_width_px <= 0:
-            return Command(0.0, 0.0, None, "no image size yet")
+            return Command(0.0, 0.0, None, StopReason.NO_IMAGE_SIZE, "")
         if stamp_s and self.stale_timeout_s > 0 and now_s - stamp_s > self.stale_timeout_s:
-            return Command(0.0, 0.0, None, "detections %.2f s old" % (now_s - stamp_s))
+            return Command(0.0, 0.0, None, StopReason.STALE_INPUT, "detections %.2f s old" % (now_s - stamp_s))
         target = self.choose_target(candidates, now_s)
         if target is None:
-            return Command(0.0, 0.0, None, "no target (class %d) in view" % self.target_id)
+            return Command(0.0, 0.0, None, StopReason.NO_TARGET, "class %d" % self.target_id)
         self._last_target, self._last_target_s = target, now_s
         linear, angular = self.control(target)
-        return Command(linear, angular, target, "following")
+        return Command(linear, angular, target, StopReason.DRIVING, "")
 
     def control(self, target):
         """(linear.x, angular.z) for one target: the original law, then the limits."""
