@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+from morbot_common.stop_reason import StopReason
 from workshop.seg_drive_law import FloorDriveLaw
 
 W, H = 640, 480
@@ -11,7 +12,7 @@ W, H = 640, 480
 def test_floor_straight_ahead_drives_straight_at_0_002_per_px():
     law = FloorDriveLaw()
     linear, angular, reason = law.compute((320.0, 280.0), W, H)
-    assert reason == ""
+    assert reason is StopReason.DRIVING
     assert linear == pytest.approx(0.002 * 200.0)      # distance 200 px -> 0.4
     assert angular == pytest.approx(0.0)
 
@@ -42,7 +43,7 @@ def test_no_floor_no_image_size_or_nan_stop():
     law = FloorDriveLaw()
     assert law.compute(None, W, H)[:2] == (0.0, 0.0)
     assert law.compute((320.0, 200.0), 0, 0)[:2] == (0.0, 0.0)
-    assert "image size" in law.compute((320.0, 200.0), 0, 0)[2]
+    assert law.compute((320.0, 200.0), 0, 0)[2] is StopReason.NO_IMAGE_SIZE
     assert law.compute((float("nan"), 200.0), W, H)[:2] == (0.0, 0.0)
     assert law.compute((320.0, float("inf")), W, H)[:2] == (0.0, 0.0)
 

@@ -1,4 +1,6 @@
-# line_follower (scripts/line_follow.py) - Follow The Line. Loaded by launch/line_follow.launch.
+# line_follower (scripts/line_follow.py) - Follow The Line. Loaded by launch/line_follow.launch
+# (and first by launch/line_follow_with_detection.launch). Declarations (type, range, unit) of the
+# tunables: cfg/LineFollow.cfg; change them live with dynparam or the /tune page.
 # Units: angular.z and linear.x are JetBot motor values (left = x - z, right = x + z, in -1..1).
 
 # Colour of the painted line: yellow | black | red | blue (unknown -> warning, yellow).
@@ -33,3 +35,5 @@ min_area_px: 0.0
 
 # No camera frame for this long -> zero Twist (seconds).
 frame_timeout_s: 0.5
+# Seconds between those checks.
+watchdog_period_s: 0.2

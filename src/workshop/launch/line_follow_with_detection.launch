@@ -12,7 +12,8 @@
   <arg name="camera_type" default="jetbot"/>
   <arg name="target_id" default="1"/>
   <arg name="resume_after_s" default="-1.0"/>     <!-- negative: stay stopped (workshop) -->
-  <arg name="config" default="$(find workshop)/config/line_follow_with_detection.yaml"/>
+  <arg name="line_config" default="$(find workshop)/config/line_follow.yaml"/>   <!-- the line follower's values -->
+  <arg name="config" default="$(find workshop)/config/line_follow_with_detection.yaml"/> <!-- then these overrides -->
   <arg name="web_video" default="true"/>
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
@@ -43,6 +44,7 @@
   </node>
 
   <node pkg="workshop" type="line_follow_with_detection.py" name="line_follow_with_detection" output="screen">
+    <rosparam file="$(arg line_config)" command="load"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="target_id" value="$(arg target_id)"/>
     <param name="resume_after_s" value="$(arg resume_after_s)"/>

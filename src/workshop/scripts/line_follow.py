@@ -3,16 +3,18 @@
 
 Subscribes /camera/image_raw; publishes cmd_vel (geometry_msgs/Twist) and
 line_follower/overlay_image (the frame with the line contours in green and the centroid dot).
-Parameters: see config/line_follow.yaml and src/workshop/docs/follow_the_line.md.
+Tunables: cfg/LineFollow.cfg (live: dynparam, /tune; ~save_params, ~reset_params), shipped in
+config/line_follow.yaml; see src/workshop/docs/follow_the_line.md.
 """
 import rospy
 
+from workshop.cfg import LineFollowConfig
 from workshop.line_node import LineFollowNode
 
 
 def main():
     rospy.init_node("line_follower")
-    LineFollowNode()
+    LineFollowNode(LineFollowConfig)
     rospy.spin()
 
 

@@ -4,8 +4,9 @@
 Follows the line like line_follower (same detector and controller, one node on cmd_vel) and
 stops as soon as /detections/info holds a detection of `~target_id`; stays stopped, or resumes
 when the target has been gone `~resume_after_s` seconds (negative = never, as the workshop).
-Parameters: see config/line_follow_with_detection.yaml and
-src/workshop/docs/looking_for_something_on_the_line.md.
+Tunables: cfg/LineFollowWithDetection.cfg (live: dynparam, /tune; ~save_params,
+~reset_params); shipped in config/line_follow.yaml plus the overrides of
+config/line_follow_with_detection.yaml. See src/workshop/docs/looking_for_something_on_the_line.md.
 """
 import threading
 import time
@@ -14,6 +15,7 @@ import rospy
 from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
+from workshop.cfg import LineFollowWithDetectionConfig
 from workshop.line_node import LOG_PERIOD_S, LineFollowNode
 from workshop.line_target import TargetStopLogic
 
@@ -22,19 +24,23 @@ class LineFollowWithDetection:
     def __init__(self):
         # Read after init_node (the workshop script read it before and always got None).
         target_id = get_param("~target_id", 1, int, 0)
-        min_score = get_param("~min_score", 0.0, float, 0.0, 1.0)
-        resume_after_s = get_param("~resume_after_s", -1.0, float)
-        self.detector_timeout_s = get_param("~detector_timeout_s", 2.0, float, 0.1)
-        self.logic = TargetStopLogic(target_id, min_score, resume_after_s if resume_after_s >= 0 else None)
+        self.detector_timeout_s = 2.0
+        self.logic = TargetStopLogic(target_id)
         self._last_detections_s = None
         self._logic_lock = threading.Lock()
-        self.line = LineFollowNode(hold=self._hold_reason)
+        self.line = LineFollowNode(LineFollowWithDetectionConfig, hold=self._hold_reason,
+                                   on_params=self._on_params, on_watchdog=self._check_detector)
         self._sub = rospy.Subscriber(get_param("~detections_topic", "/detections/info", str),
                                      Detection2DArray, self._on_detections, queue_size=5, tcp_nodelay=True)
-        self._timer = rospy.Timer(rospy.Duration(1.0), self._check_detector)
         rospy.loginfo("%s: stops for class id %d (score >= %.2f), %s", rospy.get_name(), target_id,
-                      min_score, "never resumes" if self.logic.resume_after_s is None
+                      self.logic.min_score, "never resumes" if self.logic.resume_after_s is None
                       else "resumes %.1f s after the target is gone" % self.logic.resume_after_s)
+
+    def _on_params(self, values):
+        with self._logic_lock:
+            self.logic.min_score = values["min_score"]
+            self.logic.resume_after_s = values["resume_after_s"] if values["resume_after_s"] >= 0 else None
+        self.detector_timeout_s = values["detector_timeout_s"]
 
     def _hold_reason(self):
         return "target in view" if self.logic.stopped else None
@@ -52,9 +58,14 @@ class LineFollowWithDetection:
             rospy.loginfo("%s: target gone for %.1f s: following the line again"
                           % (rospy.get_name(), self.logic.resume_after_s))
 
-    def _check_detector(self, _event):
+    def _check_detector(self, _now_s):
         last = self._last_detections_s
-        if last is None or time.monotonic() - last > self.detector_timeout_s:
+        if not hasattr(self, "_sub"):
+            return
+        if last is None:  # start-up: detectnet loads its model
+            rospy.loginfo_throttle(LOG_PERIOD_S * 2, "%s: waiting for the first detections on %s"
+                                   % (rospy.get_name(), self._sub.resolved_name))
+        elif time.monotonic() - last > self.detector_timeout_s:
             rospy.logwarn_throttle(LOG_PERIOD_S * 2, "%s: no message on %s for %.0f s; is detectnet running?%s"
                                    % (rospy.get_name(), self._sub.resolved_name, self.detector_timeout_s,
                                       " Staying stopped." if self.logic.stopped else ""))

@@ -91,6 +91,14 @@ class FaceControlLaw:
         self.reference_x_px = None
         self.last_movement_px = None
 
+    def set_params(self, params):
+        """New constants (live tuning); the phase, the reference and the PID's state are kept."""
+        self.params = params
+        pid = self.pid
+        pid.kp, pid.ki, pid.kd = params.kp, params.ki, params.kd
+        pid.output_min, pid.output_max = -params.output_limit, params.output_limit
+        pid.max_dt_s = params.max_dt_s
+
     def start(self, now_s):
         """Starts the record phase (the node calls it at posenet's first message)."""
         if self.phase == self.WAITING:

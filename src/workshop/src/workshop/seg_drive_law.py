@@ -13,6 +13,8 @@ No floor (an empty cloud), no image size yet, or a centroid that is not a finite
 """
 import math
 
+from morbot_common.stop_reason import StopReason
+
 # The original workshop script's constants.
 ORIGINAL_SAFETY_DISTANCE_PX = 80.0
 ORIGINAL_LINEAR_GAIN = 0.002
@@ -27,7 +29,7 @@ class FloorDriveLaw:
     linear_gain: linear.x per px of distance; max_linear: its upper limit (motor units).
     angular_gain: angular.z per unit of (W/2 - cx)/W.
     max_angular: |angular.z| limit (the original has none: inf).
-    reason is '' while driving, else why the robot stops (for a throttled log line).
+    reason: a StopReason (DRIVING while driving); last_detail: its text for the log line.
     """
 
     def __init__(self, safety_distance_px=ORIGINAL_SAFETY_DISTANCE_PX,
@@ -38,21 +40,27 @@ class FloorDriveLaw:
         self.max_linear = float(max_linear)
         self.angular_gain = float(angular_gain)
         self.max_angular = float(max_angular)
+        self.last_detail = ""
 
     def compute(self, centroid_px, width_px, height_px):
         if not width_px or not height_px or width_px <= 0 or height_px <= 0:
-            return 0.0, 0.0, "no image size yet"
+            return self._stop(StopReason.NO_IMAGE_SIZE)
         if centroid_px is None:
-            return 0.0, 0.0, "no floor seen"
+            return self._stop(StopReason.NO_FLOOR)
         cx, cy = float(centroid_px[0]), float(centroid_px[1])
         if not (math.isfinite(cx) and math.isfinite(cy)):
-            return 0.0, 0.0, "floor centroid is not a finite number"
+            return self._stop(StopReason.BAD_INPUT, "floor centroid is not a finite number")
         half_w = width_px / 2.0
         distance_px = math.hypot(cx - half_w, cy - height_px)
         if distance_px < self.safety_distance_px:
-            return 0.0, 0.0, "floor ends %.0f px ahead (< %.0f px): stop" % (
-                distance_px, self.safety_distance_px)
+            return self._stop(StopReason.DEAD_END, "%.0f px ahead (< %.0f px)" % (
+                distance_px, self.safety_distance_px))
         linear = min(max(self.linear_gain * distance_px, 0.0), self.max_linear)
         angular = self.angular_gain * (half_w - cx) / float(width_px)
         angular = max(-self.max_angular, min(self.max_angular, angular))
-        return linear, angular, ""
+        self.last_detail = ""
+        return linear, angular, StopReason.DRIVING
+
+    def _stop(self, reason, detail=""):
+        self.last_detail = detail
+        return 0.0, 0.0, reason
