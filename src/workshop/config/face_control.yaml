@@ -1,5 +1,6 @@
 # Look Me In The Eyes: parameters of face_control.py (node face_control), loaded by
-# launch/LMITE_demo.launch. Defaults are the workshop's constants (SPEC 5.2).
+# launch/LMITE_demo.launch. Defaults are the workshop's constants. Declarations (type, range,
+# unit) of the tunables: cfg/FaceControl.cfg; change them live with dynparam or the /tune page.
 record_s: 5.0             # s, record phase after posenet's first message: the face x is averaged into the reference
 deadzone_px: 5.0          # px, |reference_x - face_x| below it -> zero Twist
 kp: 0.005                 # PID gains on movement_px = reference_x - face_x (angular.z per px)
@@ -11,6 +12,7 @@ scale_gain: 0.5
 scale_max: 0.5
 keypoints: [nose, left_eye, right_eye]   # averaged into the face x (only those present)
 input_timeout_s: 1.0      # s without a pose message -> zero Twist (posenet stopped)
+watchdog_period_s: 0.2    # s between those checks
 pid_max_dt_s: 1.0         # s, a longer gap between messages restarts the PID's integral/derivative step
 # Latency compensation: a pose message shows the face as it was when the frame was captured
 # (header stamp); the robot has turned since, on the commands this node sent. Adding the image

@@ -40,7 +40,7 @@ class FaceControlNode(LawNode):
         # (frame stamp s, measured face x px, movement px) behind the non-zero command in force
         self._active = None
         self._last_msg_s = None
-        LawNode.__init__(self, "face_control", FaceControlConfig, cmd_vel_default="/cmd_vel")
+        LawNode.__init__(self, "face_control", FaceControlConfig)
         self.subscribe_image_size()
         self.pose_topic = get_param("~pose_topic", "/pose_estimations/info", str)
         rospy.Subscriber(self.pose_topic, Pose2DArray, self.on_pose, queue_size=1, tcp_nodelay=True)

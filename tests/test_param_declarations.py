@@ -1,0 +1,123 @@
+"""One value per parameter: each scenario node's tunables are declared once, in its .cfg file
+(src/workshop/cfg/); the shipped YAML and the parameter table of the scenario's page must say
+the same default. A test fails when they drift apart."""
+import os
+import re
+
+import pytest
+import yaml
+from dynamic_reconfigure.encoding import extract_params
+
+from morbot_common.param_decl import BadValue, ParamDeclaration, read_values, saved_params_file, write_values
+from workshop.cfg import (AIDriverConfig, FaceControlConfig, LineFollowConfig, LineFollowWithDetectionConfig,
+                          SegDriveConfig)
+
+WORKSHOP = os.path.join(os.path.dirname(__file__), "..", "src", "workshop")
+
+# node: (generated config, shipped YAML files in load order, docs page with its parameter table)
+NODES = {
+    "AI_driver": (AIDriverConfig, ["ai_driver.yaml"], "follow_the_leader.md"),
+    "seg_drive": (SegDriveConfig, ["seg_floor_drive.yaml"], "the_floor_is_not_lava.md"),
+    "face_control": (FaceControlConfig, ["face_control.yaml"], "look_me_in_the_eyes.md"),
+    "line_follower": (LineFollowConfig, ["line_follow.yaml"], "follow_the_line.md"),
+    "line_follow_with_detection": (LineFollowWithDetectionConfig,
+                                   ["line_follow.yaml", "line_follow_with_detection.yaml"],
+                                   "looking_for_something_on_the_line.md"),
+}
+
+
+def declaration(config):
+    return ParamDeclaration(extract_params(config.config_description))
+
+
+def shipped(files):
+    values = {}
+    for name in files:
+        with open(os.path.join(WORKSHOP, "config", name)) as f:
+            values.update(yaml.safe_load(f))
+    return values
+
+
+def doc_defaults(page):
+    """{name: default text} from the page's `| name | type | default | meaning |` rows; a row
+    may list several names and as many comma-separated defaults."""
+    out = {}
+    with open(os.path.join(WORKSHOP, "docs", page)) as f:
+        for line in f:
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) < 4 or not cells[0].startswith("`"):
+                continue
+            names = [n.lstrip("~") for n in re.findall(r"`([^`]+)`", cells[0])]
+            defaults = [d.strip().strip("`") for d in cells[2].split(",")]
+            if len(names) == len(defaults):
+                out.update(zip(names, defaults))
+    return out
+
+
+@pytest.mark.parametrize("node", sorted(NODES))
+def test_the_shipped_yaml_says_the_declared_default_of_every_tunable(node):
+    config, files, _ = NODES[node]
+    values = shipped(files)
+    decl = declaration(config)
+    for name in decl.names:
+        assert name in values, "%s: %s is declared in its .cfg but missing from %s" % (node, name, files)
+        assert values[name] == decl.defaults[name], "%s: %s is %r in %s but %r in the .cfg" % (
+            node, name, values[name], files, decl.defaults[name])
+        assert decl.unit(name), "%s: %s has no [unit] in its description" % (node, name)
+
+
+@pytest.mark.parametrize("node", sorted(NODES))
+def test_the_docs_table_says_the_declared_default_of_every_tunable(node):
+    config, _, page = NODES[node]
+    decl = declaration(config)
+    table = doc_defaults(page)
+    if node == "line_follow_with_detection":   # its line tunables are documented on the line page
+        table.update(doc_defaults("follow_the_line.md"))
+    for name in decl.names:
+        assert name in table, "%s: %s is declared but not in the table of docs/%s" % (node, name, page)
+        assert decl.coerce(name, table[name]) == decl.defaults[name], "%s: docs/%s says %s = %s, the .cfg %r" % (
+            node, page, name, table[name], decl.defaults[name])
+
+
+def test_line_follow_with_detection_yaml_holds_only_its_overrides():
+    own = shipped(["line_follow_with_detection.yaml"])
+    line = shipped(["line_follow.yaml"])
+    repeated = [k for k in own if k in line and own[k] == line[k]]
+    assert repeated == [], "repeats line_follow.yaml (the launch file loads it first): %s" % repeated
+
+
+DECL = declaration(AIDriverConfig)
+
+
+def test_values_are_checked_against_the_declaration():
+    assert DECL.check("angular_gain", "0.001") == (0.001, None)
+    value, note = DECL.check("angular_gain", 5.0)
+    assert value == 0.01 and "clamped to 0.01" in note
+    for bad in ("fast", float("nan"), float("inf"), True, None, [1]):
+        with pytest.raises(BadValue):
+            DECL.check("angular_gain", bad)
+    with pytest.raises(BadValue, match="unknown parameter"):
+        DECL.check("no_such_gain", 1.0)
+    with pytest.raises(BadValue, match="outside its range"):
+        DECL.in_range("max_linear", 1.5)
+    face = declaration(FaceControlConfig)
+    assert face.check("latency_compensation", "false") == (False, None)
+    assert face.check("image_width_px", "320") == (320, None)
+    with pytest.raises(BadValue, match="whole number"):
+        face.check("image_width_px", 320.5)
+
+
+def test_saved_values_round_trip_and_bad_entries_are_reported(tmp_path):
+    path = saved_params_file(str(tmp_path / "saved"), "/robot1/AI_driver")
+    assert path.endswith("robot1__AI_driver.yaml")
+    write_values(path, {"angular_gain": 0.001, "max_linear": 0.5}, "test")
+    assert read_values(path, DECL) == ({"angular_gain": 0.001, "max_linear": 0.5}, [])
+    with open(path, "w") as f:
+        f.write("angular_gain: fast\nmax_linear: 3.0\nbogus: 1\n")
+    values, problems = read_values(path, DECL)
+    assert values == {"max_linear": 1.0}
+    assert len(problems) == 3 and any("clamped" in p for p in problems)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(OSError):
+        write_values(str(blocker / "x.yaml"), {"angular_gain": 0.001}, "test")
