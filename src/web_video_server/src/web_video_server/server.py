@@ -23,6 +23,7 @@ import time
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from urllib.parse import parse_qs, quote, urlsplit, urlencode
 
+from . import routes
 from .streams import STREAM_TYPES, BadRequest, StreamOptions
 
 BOUNDARY = "boundarydonotcross"
@@ -103,7 +104,31 @@ class VideoRequestHandler(BaseHTTPRequestHandler):
     def do_HEAD(self):
         self.do_GET()
 
+    def _extra_route(self, method):
+        """Pages registered through web_video_server.routes (e.g. /tune); True when served."""
+        url = urlsplit(self.path)
+        entry = routes.find(url.path)
+        if entry is None:
+            return False
+        length = int(self.headers.get("Content-Length") or 0)
+        if length > 65536:
+            self._error(413, "request body too large")
+            return True
+        body = self.rfile.read(length) if length > 0 else b""
+        request = routes.Request(method, url.path, parse_qs(url.query, keep_blank_values=True),
+                                 dict((k.lower(), v) for k, v in self.headers.items()), body,
+                                 self.client_address)
+        response = entry[0](request)
+        self._send_body(response.status, response.content_type, response.body, response.headers)
+        return True
+
+    def do_POST(self):
+        if not self._extra_route("POST"):
+            self._error(404, "not found: %s" % urlsplit(self.path).path)
+
     def do_GET(self):
+        if self._extra_route("GET"):
+            return
         url = urlsplit(self.path)
         query = parse_qs(url.query, keep_blank_values=True)
         route = {"/": self._index, "/stream": self._stream, "/snapshot": self._snapshot,
