@@ -22,7 +22,7 @@ from morbot_common.ros_params import get_param
 from workshop.follow_me import csv_log, protocol
 from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
 from workshop.follow_me.lidar import LidarSectors
-from workshop.follow_me.log_throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink
 
 # Every FollowerParams field is a private ROS parameter of the same name (config/autonomous_follower.yaml).
@@ -54,7 +54,7 @@ class AutonomousFollowerNode(object):
         self.battery_period_s = get_param("~battery_period_s", 5.0, float, 0.5)
         self.low_battery_v = get_param("~low_battery_v", 10.5, float, 0.0)
         self.led_scale = get_param("~led_scale", 1.0, float, 0.0, 255.0)
-        self.throttle = LogThrottle(get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.lock = threading.RLock()
         self.voltage_v = None
         self.voltage_time_s = None
@@ -80,7 +80,7 @@ class AutonomousFollowerNode(object):
         self.status_pub = rospy.Publisher("~status", String, queue_size=2, latch=True)
         self._last_status_key = None
         self._last_status_time_s = 0.0
-        self.battery_throttle = LogThrottle(60.0)
+        self.battery_throttle = LogThrottle(period_s=60.0)
         rospy.Subscriber(get_param("~scan_topic", "/scan", str), LaserScan, self._on_scan, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~voltage_topic", "/voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~odom_topic", "/odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
@@ -98,7 +98,7 @@ class AutonomousFollowerNode(object):
 
     # -- logging helpers ------------------------------------------------------------------
     def _log(self, level, key, text):
-        line = self.throttle(key, text)
+        line = self.throttle.text(key, text)
         if line is not None:
             level(line)
 
@@ -184,7 +184,7 @@ class AutonomousFollowerNode(object):
     def _on_battery(self, _event):
         now = time.monotonic()
         if self.voltage_v is None or now - self.voltage_time_s > 2 * self.battery_period_s:
-            line = self.battery_throttle("battery", "no battery voltage on /voltage (is the driver running?)")
+            line = self.battery_throttle.text("battery", "no battery voltage on /voltage (is the driver running?)")
             if line:
                 rospy.logwarn(line)
         elif self.voltage_v < self.low_battery_v:

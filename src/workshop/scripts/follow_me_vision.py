@@ -20,7 +20,7 @@ from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
 from workshop.follow_me import protocol
-from workshop.follow_me.log_throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink
 from workshop.follow_me.tracker import Box
 from workshop.follow_me.vision import FollowMeVision
@@ -60,7 +60,7 @@ class FollowMeVisionNode(object):
                 right_of_px=get_param("~right_of_px", 330.0, float)))
         self.image_size = (640, 480)
         self.lock = threading.Lock()
-        self.throttle = LogThrottle(get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
@@ -91,7 +91,7 @@ class FollowMeVisionNode(object):
         self.mqtt.stop()
 
     def _log(self, level, key, text):
-        line = self.throttle(key, text)
+        line = self.throttle.text(key, text)
         if line is not None:
             level(line)
 

@@ -17,7 +17,7 @@ import time
 
 from .drivers import STOP, Command
 from .mixing import clamp, is_finite_twist
-from .throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 from .watchdog import DeadmanWatchdog
 
 MAX_TICK_SLEEP_S = 0.1     # upper bound so the node notices shutdown promptly

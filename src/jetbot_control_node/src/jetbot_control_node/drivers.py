@@ -20,7 +20,7 @@ import time
 
 from . import rosmaster_protocol as rp
 from .mixing import apply_trim, clamp, twist_to_motors
-from .throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 
 Command = collections.namedtuple("Command", "vx_mps vy_mps wz_radps")
 STOP = Command(0.0, 0.0, 0.0)

@@ -11,7 +11,7 @@ import time
 
 import serial
 
-from .throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 
 SERIAL_ERRORS = (serial.SerialException, OSError, ValueError, TypeError, AttributeError)
 
