@@ -43,7 +43,7 @@ def realistic_frame(rng, shift_px=0):
 
 def bench_processing(frames):
     from morbot_common.image_codec import array_to_image, image_to_bgr
-    from workshop.line_controller import LineController
+    from workshop.line_follow_law import LineController
     from workshop.line_detector import detector_from_color, draw_overlay
 
     rng = np.random.default_rng(0)

@@ -2,7 +2,7 @@
 
 Not ROS-free on purpose: it is the thin interface layer (params -> detector/controller ->
 topics) that both scripts would otherwise duplicate. The logic lives in line_detector,
-line_controller and line_target.
+line_follow_law and line_target.
 
 Behaviour on bad input, for both nodes: an image that cannot be decoded (unexpected encoding,
 empty, size fields that disagree with the data) or no camera frame for `~frame_timeout_s`
@@ -18,7 +18,7 @@ from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_im
 from morbot_common.law_node import LawNode
 from morbot_common.ros_params import get_param
 from morbot_common.stop_reason import StopReason
-from workshop.line_controller import LineController
+from workshop.line_follow_law import LineController
 from workshop.line_detector import DEFAULT_COLOR, detector_from_color, draw_overlay
 
 LOG_PERIOD_S = 5.0  # throttle period of repeated warnings/errors

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from workshop.line_controller import LineController
+from workshop.line_follow_law import LineController
 
 
 def test_workshop_defaults_steer_towards_the_line():
