@@ -42,10 +42,15 @@ def doc_defaults(page):
     """{name: default text} from the page's `| name | type | default | meaning |` rows; a row
     may list several names and as many comma-separated defaults."""
     out = {}
+    in_table = False
     with open(os.path.join(WORKSHOP, "docs", page)) as f:
         for line in f:
             cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            if len(cells) < 4 or not cells[0].startswith("`"):
+            if not line.startswith("|"):
+                in_table = False
+            elif cells[:3] == ["name", "type", "default"]:
+                in_table = True
+            if not in_table or len(cells) < 4 or not cells[0].startswith("`"):
                 continue
             names = [n.lstrip("~") for n in re.findall(r"`([^`]+)`", cells[0])]
             defaults = [d.strip().strip("`") for d in cells[2].split(",")]
