@@ -9,8 +9,8 @@ import yaml
 from dynamic_reconfigure.encoding import extract_params
 
 from morbot_common.param_decl import BadValue, ParamDeclaration, read_values, saved_params_file, write_values
-from workshop.cfg import (AIDriverConfig, FaceControlConfig, LineFollowConfig, LineFollowWithDetectionConfig,
-                          SegDriveConfig)
+from workshop.cfg import (AIDriverConfig, AutonomousFollowerConfig, FaceControlConfig, FollowMeVisionConfig,
+                          LineFollowConfig, LineFollowWithDetectionConfig, SegDriveConfig)
 
 WORKSHOP = os.path.join(os.path.dirname(__file__), "..", "src", "workshop")
 
@@ -23,6 +23,8 @@ NODES = {
     "line_follow_with_detection": (LineFollowWithDetectionConfig,
                                    ["line_follow.yaml", "line_follow_with_detection.yaml"],
                                    "looking_for_something_on_the_line.md"),
+    "autonomous_follower": (AutonomousFollowerConfig, ["autonomous_follower.yaml"], "follow_me.md"),
+    "follow_me_vision": (FollowMeVisionConfig, ["follow_me_vision.yaml"], None),   # its page lists them in prose
 }
 
 
@@ -74,6 +76,8 @@ def test_the_shipped_yaml_says_the_declared_default_of_every_tunable(node):
 @pytest.mark.parametrize("node", sorted(NODES))
 def test_the_docs_table_says_the_declared_default_of_every_tunable(node):
     config, _, page = NODES[node]
+    if page is None:
+        pytest.skip("no parameter table")
     decl = declaration(config)
     table = doc_defaults(page)
     if node == "line_follow_with_detection":   # its line tunables are documented on the line page

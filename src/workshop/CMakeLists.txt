@@ -8,7 +8,8 @@ catkin_python_setup()
 # cfg/*.cfg: the one declaration of each node's tunable parameters (name, type, default, range,
 # unit); generates workshop.cfg.<Name>Config for the nodes' dynamic_reconfigure servers.
 generate_dynamic_reconfigure_options(
-  cfg/AIDriver.cfg cfg/SegDrive.cfg cfg/FaceControl.cfg cfg/LineFollow.cfg cfg/LineFollowWithDetection.cfg)
+  cfg/AIDriver.cfg cfg/SegDrive.cfg cfg/FaceControl.cfg cfg/LineFollow.cfg cfg/LineFollowWithDetection.cfg
+  cfg/FollowMeVision.cfg cfg/AutonomousFollower.cfg)
 
 catkin_package()
 

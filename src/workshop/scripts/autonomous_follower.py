@@ -19,6 +19,8 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA, Float32, String
 
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
+from workshop.cfg import AutonomousFollowerConfig
 from workshop.follow_me import csv_log, protocol
 from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
 from workshop.follow_me.lidar import LidarSectors
@@ -56,6 +58,8 @@ class AutonomousFollowerNode(object):
         self.led_scale = get_param("~led_scale", 1.0, float, 0.0, 255.0)
         self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.lock = threading.RLock()
+        # Live tuning (cfg/AutonomousFollower.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(AutonomousFollowerConfig, self._apply_tunables)
         self.voltage_v = None
         self.voltage_time_s = None
         self.odom = None
@@ -95,6 +99,13 @@ class AutonomousFollowerNode(object):
         self.battery_timer = rospy.Timer(rospy.Duration(self.battery_period_s), self._on_battery)
         rospy.loginfo("autonomous_follower ready: MQTT %s:%d topic %s, waiting for activate",
                       self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+
+    def _apply_tunables(self, values):
+        with self.lock:
+            for name, value in values.items():
+                for part in (self.params, self.core, self.sectors):
+                    if hasattr(part, name):
+                        setattr(part, name, value)
 
     # -- logging helpers ------------------------------------------------------------------
     def _log(self, level, key, text):

@@ -19,10 +19,12 @@ from std_msgs.msg import Int32MultiArray, String
 from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
 from workshop.follow_me import protocol
 from morbot_common.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink
 from workshop.follow_me.tracker import Box
+from workshop.cfg import FollowMeVisionConfig
 from workshop.follow_me.vision import FollowMeVision
 
 
@@ -60,6 +62,8 @@ class FollowMeVisionNode(object):
                 right_of_px=get_param("~right_of_px", 330.0, float)))
         self.image_size = (640, 480)
         self.lock = threading.Lock()
+        # Live tuning (cfg/FollowMeVision.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(FollowMeVisionConfig, self._apply_tunables)
         self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
@@ -80,6 +84,13 @@ class FollowMeVisionNode(object):
         self.status_timer = rospy.Timer(rospy.Duration(1.0), self._on_timer)
         rospy.loginfo("follow_me_vision ready: MQTT %s:%d topic %s; waiting for the gesture or activate",
                       self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+
+    def _apply_tunables(self, values):
+        with self.lock:
+            for name, value in values.items():
+                for part in (self.vision, self.vision.rules, self.vision.tracker):
+                    if hasattr(part, name):
+                        setattr(part, name, value)
 
     def _shutdown(self):
         """A vision program that is stopped while following says so: the robot stops at once
