@@ -9,10 +9,14 @@ import yaml
 from dynamic_reconfigure.encoding import extract_params
 
 from morbot_common.param_decl import BadValue, ParamDeclaration, read_values, saved_params_file, write_values
+from detectnet.cfg import DetectNetConfig
+from posenet.cfg import PoseNetConfig
+from segnet.cfg import SegNetConfig
 from workshop.cfg import (AIDriverConfig, AutonomousFollowerConfig, FaceControlConfig, FollowMeVisionConfig,
                           LineFollowConfig, LineFollowWithDetectionConfig, SegDriveConfig)
 
-WORKSHOP = os.path.join(os.path.dirname(__file__), "..", "src", "workshop")
+SRC = os.path.join(os.path.dirname(__file__), "..", "src")
+WORKSHOP = os.path.join(SRC, "workshop")
 
 # node: (generated config, shipped YAML files in load order, docs page with its parameter table)
 NODES = {
@@ -25,6 +29,10 @@ NODES = {
                                    "looking_for_something_on_the_line.md"),
     "autonomous_follower": (AutonomousFollowerConfig, ["autonomous_follower.yaml"], "follow_me.md"),
     "follow_me_vision": (FollowMeVisionConfig, ["follow_me_vision.yaml"], None),   # its page lists them in prose
+    # perception thresholds (YAML paths from src/; their READMEs describe them in prose)
+    "detectnet": (DetectNetConfig, ["/detectnet/config/detectnet.yaml"], None),
+    "posenet_node": (PoseNetConfig, ["/posenet/config/posenet_node.yaml"], None),
+    "segnet_node": (SegNetConfig, ["/segnet/config/segnet_node.yaml"], None),
 }
 
 
@@ -35,7 +43,8 @@ def declaration(config):
 def shipped(files):
     values = {}
     for name in files:
-        with open(os.path.join(WORKSHOP, "config", name)) as f:
+        path = SRC + name if name.startswith("/") else os.path.join(WORKSHOP, "config", name)
+        with open(path) as f:
             values.update(yaml.safe_load(f))
     return values
 

@@ -1,8 +1,11 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(detectnet)
 
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs vision_msgs)
+find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs vision_msgs dynamic_reconfigure)
 catkin_python_setup()
+
+# cfg/DetectNet.cfg: the declaration of the live-tunable thresholds (dynamic_reconfigure).
+generate_dynamic_reconfigure_options(cfg/DetectNet.cfg)
 
 catkin_package()
 

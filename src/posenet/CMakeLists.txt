@@ -1,12 +1,15 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(posenet)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs vision_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs sensor_msgs geometry_msgs vision_msgs dynamic_reconfigure)
 catkin_python_setup()
 
 file(GLOB _msg_files RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/msg/*.msg)
 add_message_files(FILES ${_msg_files})
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs vision_msgs)
+
+# cfg/PoseNet.cfg: the declaration of the live-tunable thresholds (dynamic_reconfigure).
+generate_dynamic_reconfigure_options(cfg/PoseNet.cfg)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs vision_msgs)
 

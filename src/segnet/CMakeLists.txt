@@ -1,8 +1,11 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(segnet)
 
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS rospy std_msgs sensor_msgs geometry_msgs dynamic_reconfigure)
 catkin_python_setup()
+
+# cfg/SegNet.cfg: the declaration of the live-tunable thresholds (dynamic_reconfigure).
+generate_dynamic_reconfigure_options(cfg/SegNet.cfg)
 
 catkin_package()
 

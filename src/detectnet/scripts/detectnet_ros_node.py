@@ -15,6 +15,7 @@ import rospy
 from sensor_msgs.msg import Image
 from vision_msgs.msg import Detection2DArray, VisionInfo
 
+from detectnet.cfg import DetectNetConfig
 from detectnet.detector import DEFAULT_MODEL, Detector
 from detectnet.labels import ClassLabels
 from detectnet.messages import detections_to_msg
@@ -23,6 +24,7 @@ from morbot_common.image_codec import array_to_image
 from morbot_common.image_node import CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
 
 
 class DetectNetNode:
@@ -31,6 +33,8 @@ class DetectNetNode:
         model_path = get_param("~model_path", "", str)
         labels_path = get_param("~class_labels_path", "", str)
         self.threshold = get_param("~threshold", 0.5, float, 0.0, 1.0)
+        # Live tuning (cfg/DetectNet.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(DetectNetConfig, self._apply_tunables)
         self.publish_empty = get_param("~publish_empty", True, bool)
         input_topic = get_param("~input_topic", "/camera/image_raw", str)
         flags_text = get_param("~overlay_flags", "box,labels,conf", str)
@@ -71,6 +75,9 @@ class DetectNetNode:
         self.vision_info_pub.publish(info)
 
         self.camera = CameraFrames("detectnet", input_topic, self.on_frame, self.on_bad_frame)
+
+    def _apply_tunables(self, values):
+        self.threshold = values["threshold"]
 
     def on_bad_frame(self, msg):
         # Nothing can be seen in an unreadable frame: consumers stop rather than act on old news.

@@ -18,6 +18,8 @@ from morbot_common.image_codec import array_to_image
 from morbot_common.image_node import CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
+from posenet.cfg import PoseNetConfig
 from posenet.estimator import DEFAULT_MODEL, MODEL_ALIASES, PoseEstimator
 from posenet.keypoints import KEYPOINT_NAMES
 from posenet.messages import people_to_msg
@@ -57,6 +59,8 @@ class PoseNetNode:
         except (ModelLoadError, ValueError) as exc:
             rospy.logfatal("posenet: cannot load the pose model: %s", exc)
             raise SystemExit(1)
+        # Live tuning (cfg/PoseNet.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(PoseNetConfig, self._apply_tunables)
         model = self.estimator.model
         rospy.loginfo("posenet: %s (%s), keypoint threshold %.2f, input %s, overlay %s", model.path,
                       model.backend, self.threshold, input_topic, ",".join(sorted(self.flags)))
@@ -66,6 +70,10 @@ class PoseNetNode:
         self.info_pub = rospy.Publisher("/pose_estimations/info", Pose2DArray, queue_size=2)
         self.overlay_pub = rospy.Publisher("/pose_estimations/overlay", Image, queue_size=1)
         self.camera = CameraFrames("posenet", input_topic, self.on_frame, self.on_bad_frame)
+
+    def _apply_tunables(self, values):
+        self.threshold = self.estimator.threshold = values["threshold"]
+        self.estimator.person_threshold = values["person_threshold"]
 
     def on_bad_frame(self, msg):
         # Nobody can be seen in an unreadable frame: consumers stop rather than act on old news.

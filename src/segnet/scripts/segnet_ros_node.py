@@ -23,6 +23,8 @@ from morbot_common.image_codec import array_to_image
 from morbot_common.image_node import LOG_PERIOD_S, CameraFrames, run_node
 from morbot_common.inference import ModelLoadError
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
+from segnet.cfg import SegNetConfig
 from segnet.appearance import AppearanceConfig, AppearanceFloorSegmenter
 from segnet.network import IMAGENET_MEAN, IMAGENET_STD, NetworkConfig, NetworkFloorSegmenter
 
@@ -105,12 +107,19 @@ class SegNetNode:
             rospy.logfatal("segnet: cannot set up the %s method: %s", method, exc)
             raise SystemExit(1)
         self.overlay_alpha = get_param("~overlay_alpha", 0.45, float, 0.0, 1.0)
+        # Live tuning (cfg/SegNet.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(SegNetConfig, self._apply_tunables)
         self.positions_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=2)
         self.overlay_pub = rospy.Publisher("/segnet_estimations/overlay", Image, queue_size=1)
         self.class_pub = rospy.Publisher("/segnet_estimations/class_mask", Image, queue_size=1)
         self.colour_pub = rospy.Publisher("/segnet_estimations/color_mask", Image, queue_size=1)
         self.camera = CameraFrames("segnet", "/camera/image_raw", self.on_frame,
                                    self.on_bad_frame)
+
+    def _apply_tunables(self, values):
+        for name, value in values.items():
+            if hasattr(self.segmenter.cfg, name):   # the network method has only some of them
+                setattr(self.segmenter.cfg, name, value)
 
     def _publish_positions(self, header, centroid_px):
         cloud = PointCloud()
