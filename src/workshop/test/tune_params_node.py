@@ -26,6 +26,7 @@ import yaml
 from dynamic_reconfigure.client import Client
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import PointCloud
 from std_msgs.msg import Int32MultiArray
 from std_srvs.srv import Trigger
 from vision_msgs.msg import BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesisWithPose
@@ -89,6 +90,7 @@ class TestTuneParams(unittest.TestCase):
         cls.size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)
         cls.size_pub.publish(Int32MultiArray(data=[640, 480]))
         cls.det_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=1)
+        cls.cloud_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=1)
         # The bare nodes: no YAML; a save folder below a file (it cannot exist) for AI_driver.
         blocker = os.path.join(cls.tmp, "not_a_folder")
         open(blocker, "w").close()
@@ -164,6 +166,13 @@ class TestTuneParams(unittest.TestCase):
                 self.assertIn(key, shipped, "%s: %s is declared but not in %s" % (name, key, files))
                 self.assertEqual(config[key], shipped[key], "%s: %s" % (name, key))
             print("%s: %d effective values equal %s" % (name, len(declared), " + ".join(files)))
+        # A quiet start: "waiting for the first input" as INFO, no "stopping" warning.
+        for name in SCENARIO_NODES:
+            level, line = self.wait_log("/bare/" + name, "waiting for the first input", 0)
+            self.assertEqual(level, Log.INFO, line)
+        with self.log_lock:
+            stops = [l for l in self.logs if l[0].startswith("/bare/") and "stopping" in l[2]]
+        self.assertEqual(stops, [])
 
     def test_2_dynparam_doubles_angular_z_save_restart_reset(self):
         self.start_driver()
@@ -228,6 +237,22 @@ class TestTuneParams(unittest.TestCase):
         self.assertIsNotNone(self.wait_log(node, "cannot save parameters to", mark))
         after = client.get_configuration(timeout=10.0)
         self.assertEqual(after["angular_gain"], before["angular_gain"])
+
+    def test_4_a_detector_that_dies_while_no_target_is_in_view_is_logged(self):
+        for node, pub, empty, first in (("/bare/AI_driver", self.det_pub, Detection2DArray, "no target in view"),
+                                        ("/bare/seg_drive", self.cloud_pub, PointCloud, "no floor seen")):
+            mark = len(self.logs)
+            for _ in range(10):   # input without a target / without floor for 1 s
+                msg = empty()
+                msg.header.stamp = rospy.Time.now()
+                pub.publish(msg)
+                time.sleep(0.1)
+            level, line = self.wait_log(node, first, mark)
+            self.assertEqual(level, Log.WARN, line)
+            t_dead = time.time()   # ... then the detector dies
+            level, line = self.wait_log(node, "input went silent", mark, timeout_s=5.0)
+            print("%s: %r, then %.1f s after the last message %r" % (node, first, time.time() - t_dead, line))
+            self.assertEqual(level, Log.WARN, line)
 
 
 def rosparam_yaml(path):
