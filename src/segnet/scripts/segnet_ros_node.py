@@ -109,11 +109,11 @@ class SegNetNode:
         self.overlay_alpha = get_param("~overlay_alpha", 0.45, float, 0.0, 1.0)
         # Live tuning (cfg/SegNet.cfg): dynparam, /tune, ~save_params, ~reset_params.
         self.tunables = TunableParams(SegNetConfig, self._apply_tunables)
-        self.positions_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=2)
-        self.overlay_pub = rospy.Publisher("/segnet_estimations/overlay", Image, queue_size=1)
-        self.class_pub = rospy.Publisher("/segnet_estimations/class_mask", Image, queue_size=1)
-        self.colour_pub = rospy.Publisher("/segnet_estimations/color_mask", Image, queue_size=1)
-        self.camera = CameraFrames("segnet", "/camera/image_raw", self.on_frame,
+        self.positions_pub = rospy.Publisher("segnet_estimations/positions", PointCloud, queue_size=2)
+        self.overlay_pub = rospy.Publisher("segnet_estimations/overlay", Image, queue_size=1)
+        self.class_pub = rospy.Publisher("segnet_estimations/class_mask", Image, queue_size=1)
+        self.colour_pub = rospy.Publisher("segnet_estimations/color_mask", Image, queue_size=1)
+        self.camera = CameraFrames("segnet", "camera/image_raw", self.on_frame,
                                    self.on_bad_frame)
 
     def _apply_tunables(self, values):

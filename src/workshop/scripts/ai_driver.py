@@ -25,7 +25,7 @@ class AIDriverNode(LawNode):
         self._last_msg_s = None
         LawNode.__init__(self, "AI_driver", AIDriverConfig)
         self.subscribe_image_size()
-        topic = get_param("~detections_topic", "/detections/info", str)
+        topic = get_param("~detections_topic", "detections/info", str)
         rospy.Subscriber(topic, Detection2DArray, self.on_detections, queue_size=1, tcp_nodelay=True)
         law = self.law
         rospy.loginfo("AI_driver: following class %d from %s; angular_gain %g, linear_gain %g, desired "

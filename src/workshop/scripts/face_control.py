@@ -42,7 +42,7 @@ class FaceControlNode(LawNode):
         self._last_msg_s = None
         LawNode.__init__(self, "face_control", FaceControlConfig)
         self.subscribe_image_size()
-        self.pose_topic = get_param("~pose_topic", "/pose_estimations/info", str)
+        self.pose_topic = get_param("~pose_topic", "pose_estimations/info", str)
         rospy.Subscriber(self.pose_topic, Pose2DArray, self.on_pose, queue_size=1, tcp_nodelay=True)
         p = self.law.params
         rospy.loginfo("face_control: %.1f s record phase, kp=%g ki=%g kd=%g, clamp +-%g, deadzone %.1f px,"

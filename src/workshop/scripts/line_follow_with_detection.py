@@ -30,7 +30,7 @@ class LineFollowWithDetection:
         self._logic_lock = threading.Lock()
         self.line = LineFollowNode(LineFollowWithDetectionConfig, hold=self._hold_reason,
                                    on_params=self._on_params, on_watchdog=self._check_detector)
-        self._sub = rospy.Subscriber(get_param("~detections_topic", "/detections/info", str),
+        self._sub = rospy.Subscriber(get_param("~detections_topic", "detections/info", str),
                                      Detection2DArray, self._on_detections, queue_size=5, tcp_nodelay=True)
         rospy.loginfo("%s: stops for class id %d (score >= %.2f), %s", rospy.get_name(), target_id,
                       self.logic.min_score, "never resumes" if self.logic.resume_after_s is None

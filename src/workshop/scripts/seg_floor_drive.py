@@ -26,7 +26,7 @@ class SegDriveNode(LawNode):
         self._last_cloud_s = None
         LawNode.__init__(self, "seg_drive", SegDriveConfig)
         self.subscribe_image_size()
-        topic = get_param("~positions_topic", "/segnet_estimations/positions", str)
+        topic = get_param("~positions_topic", "segnet_estimations/positions", str)
         rospy.Subscriber(topic, PointCloud, self.on_positions, queue_size=1, tcp_nodelay=True)
         law = self.law
         rospy.loginfo("seg_drive: following the floor centroid from %s; safety %.0f px, linear_gain %g "

@@ -58,7 +58,7 @@ class LawNode:
 
     # --- image size ------------------------------------------------------------------------------
     def subscribe_image_size(self):
-        rospy.Subscriber(get_param("~image_size_topic", "/image_size", str), Int32MultiArray,
+        rospy.Subscriber(get_param("~image_size_topic", "image_size", str), Int32MultiArray,
                          self._on_image_size, queue_size=1, tcp_nodelay=True)
 
     def _on_image_size(self, msg):

@@ -60,7 +60,7 @@ class LineFollowNode(LawNode):
         self._last_frame_s = None
         self.proc_times_s = []
         self.settings = {
-            "image_topic": get_param("~image_topic", "/camera/image_raw", str),
+            "image_topic": get_param("~image_topic", "camera/image_raw", str),
             "overlay_topic": get_param("~overlay_topic", "line_follower/overlay_image", str),
         }
         self.overlay_pub = rospy.Publisher(self.settings["overlay_topic"], Image, queue_size=1)
