@@ -90,7 +90,11 @@ class TestTuneParams(unittest.TestCase):
         cls.size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)
         cls.size_pub.publish(Int32MultiArray(data=[640, 480]))
         cls.det_pub = rospy.Publisher("/detections/info", Detection2DArray, queue_size=1)
-        cls.cloud_pub = rospy.Publisher("/segnet_estimations/positions", PointCloud, queue_size=1)
+        # The bare nodes' inputs (relative names: under /bare).
+        cls.bare_size_pub = rospy.Publisher("/bare/image_size", Int32MultiArray, queue_size=1, latch=True)
+        cls.bare_size_pub.publish(Int32MultiArray(data=[640, 480]))
+        cls.bare_det_pub = rospy.Publisher("/bare/detections/info", Detection2DArray, queue_size=1)
+        cls.cloud_pub = rospy.Publisher("/bare/segnet_estimations/positions", PointCloud, queue_size=1)
         # The bare nodes: no YAML; a save folder below a file (it cannot exist) for AI_driver.
         blocker = os.path.join(cls.tmp, "not_a_folder")
         open(blocker, "w").close()
@@ -239,7 +243,7 @@ class TestTuneParams(unittest.TestCase):
         self.assertEqual(after["angular_gain"], before["angular_gain"])
 
     def test_4_a_detector_that_dies_while_no_target_is_in_view_is_logged(self):
-        for node, pub, empty, first in (("/bare/AI_driver", self.det_pub, Detection2DArray, "no target in view"),
+        for node, pub, empty, first in (("/bare/AI_driver", self.bare_det_pub, Detection2DArray, "no target in view"),
                                         ("/bare/seg_drive", self.cloud_pub, PointCloud, "no floor seen")):
             mark = len(self.logs)
             for _ in range(10):   # input without a target / without floor for 1 s
