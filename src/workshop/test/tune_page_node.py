@@ -30,10 +30,11 @@ from dynamic_reconfigure.client import Client
 from geometry_msgs.msg import Twist
 from sensor_msgs.msg import Image
 from std_msgs.msg import Int32MultiArray
-from vision_msgs.msg import BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesisWithPose
+from vision_msgs.msg import Detection2DArray
 
 from morbot_common.image_codec import array_to_image
 from morbot_common.testing import artifacts_dir
+from tune_testlib import person_detection
 
 PKG = "workshop"
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -131,20 +132,6 @@ class Chromium:
         shutil.rmtree(self.profile, ignore_errors=True)
 
 
-def detection(cx_px, size_px):
-    msg = Detection2DArray()
-    msg.header.stamp = rospy.Time.now()
-    det = Detection2D()
-    det.bbox = BoundingBox2D()
-    det.bbox.center.x, det.bbox.center.y = cx_px, 240.0
-    det.bbox.size_x = det.bbox.size_y = size_px
-    hyp = ObjectHypothesisWithPose()
-    hyp.id, hyp.score = 1, 0.9
-    det.results = [hyp]
-    msg.detections = [det]
-    return msg
-
-
 class TestTunePage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -181,7 +168,7 @@ class TestTunePage(unittest.TestCase):
     def angular_z(self):
         for _ in range(50):
             t0 = time.time()
-            self.det_pub.publish(detection(400.0, 200.0))
+            self.det_pub.publish(person_detection(400.0, 200.0, rospy.Time.now()))
             while time.time() < t0 + 0.5:
                 got = [a for t, a in self.cmds if t > t0 and a != 0.0]
                 if got:

@@ -29,9 +29,10 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import PointCloud
 from std_msgs.msg import Int32MultiArray
 from std_srvs.srv import Trigger
-from vision_msgs.msg import BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesisWithPose
+from vision_msgs.msg import Detection2DArray
 
 from morbot_common.testing import terminate_group
+from tune_testlib import person_detection
 
 PKG = "workshop"
 DYNPARAM = ["rosrun", "dynamic_reconfigure", "dynparam"]
@@ -59,21 +60,6 @@ def start_node(script, name, ns="/", params=None):
     args = ["rosrun", PKG, script, "__name:=" + name, "__ns:=" + ns]
     args += ["_%s:=%s" % (k, v) for k, v in (params or {}).items()]
     return subprocess.Popen(args, start_new_session=True)
-
-
-def detection(cx_px, size_px, stamp):
-    msg = Detection2DArray()
-    msg.header.stamp = stamp
-    det = Detection2D()
-    det.header.stamp = stamp
-    det.bbox = BoundingBox2D()
-    det.bbox.center.x, det.bbox.center.y = cx_px, 240.0
-    det.bbox.size_x = det.bbox.size_y = size_px
-    hyp = ObjectHypothesisWithPose()
-    hyp.id, hyp.score = 1, 0.9
-    det.results = [hyp]
-    msg.detections = [det]
-    return msg
 
 
 class TestTuneParams(unittest.TestCase):
@@ -147,7 +133,7 @@ class TestTuneParams(unittest.TestCase):
         """angular.z that AI_driver answers to a person 80 px right of the centre (box 200 px)."""
         for _ in range(50):
             t0 = time.time()
-            self.det_pub.publish(detection(400.0, 200.0, rospy.Time.now()))
+            self.det_pub.publish(person_detection(400.0, 200.0, rospy.Time.now()))
             deadline = t0 + 0.5
             while time.time() < deadline:
                 got = [c for c in self.cmds if c[0] > t0 and c[2] != 0.0]

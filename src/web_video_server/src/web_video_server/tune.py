@@ -16,8 +16,8 @@ Bad input (unknown node or parameter, not a number, NaN, out of range) -> HTTP 4
 is what web_video_server gives it (dynamic_reconfigure clients and std_srvs/Trigger calls).
 """
 import json
-import math
 
+from morbot_common.param_decl import BadValue, ParamDeclaration
 from web_video_server import routes
 
 PREFIX = "/tune"
@@ -28,32 +28,6 @@ class TuneError(Exception):
     """A request that cannot be carried out; the text goes to the page and the log."""
 
 
-def _number(value, param):
-    kind = param["type"]
-    if kind == "bool":
-        if isinstance(value, bool):
-            return value
-        raise TuneError("%s must be true or false, got %r" % (param["name"], value))
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise TuneError("%s must be a number, got %r" % (param["name"], value))
-    try:
-        number = float(value)
-    except ValueError:
-        raise TuneError("%s must be a number, got %r" % (param["name"], value))
-    if not math.isfinite(number):
-        raise TuneError("%s must be a finite number, got %r" % (param["name"], value))
-    if kind == "int":
-        if not number.is_integer():
-            raise TuneError("%s must be a whole number, got %r" % (param["name"], value))
-        number = int(number)
-    lo, hi = param.get("min"), param.get("max")
-    if (lo is not None and number < lo) or (hi is not None and number > hi):
-        raise TuneError("%s=%r is outside its range [%r, %r]" % (param["name"], number, lo, hi))
-    return number
-
-
-def unit_of(description):
-    return description[1:description.index("]")] if description.startswith("[") and "]" in description else ""
 
 
 class TunePage:
@@ -119,17 +93,21 @@ class TunePage:
             except TuneError as exc:
                 self.log("warn", "tune: %s" % exc)
                 continue
+            decl = ParamDeclaration(params)
             for p in params:
-                p["unit"] = unit_of(p.get("description", ""))
+                p["unit"] = decl.unit(p["name"])
             out.append({"node": node, "params": params})
         return {"nodes": out, "image_topics": self.backend.image_topics()}
 
     def set(self, node, body):
         name = body.get("name")
-        params = dict((p["name"], p) for p in self.backend.params(node))
-        if name not in params:
-            raise TuneError("%s has no parameter %r (it has: %s)" % (node, name, ", ".join(sorted(params))))
-        value = _number(body.get("value"), params[name])
+        decl = ParamDeclaration(self.backend.params(node))
+        if name not in decl.by_name:
+            raise TuneError("%s has no parameter %r (it has: %s)" % (node, name, ", ".join(decl.names)))
+        try:
+            value = decl.in_range(name, body.get("value"))
+        except BadValue as exc:
+            raise TuneError("%s: %s" % (node, exc))
         new = self.backend.set(node, name, value)
         self.log("info", "tune: %s %s = %r" % (node, name, new))
         return {"node": node, "name": name, "value": new}
