@@ -13,7 +13,8 @@ JSON API under the same prefix:
 
 Bad input (unknown node or parameter, not a number, NaN, out of range) -> HTTP 400 with
 {"error": "..."} and a log line; nothing is sent to the node. `TunePage` is ROS-free; `RosBackend`
-is what web_video_server gives it (dynamic_reconfigure clients and std_srvs/Trigger calls).
+is what the running server uses (dynamic_reconfigure clients and std_srvs/Trigger calls); importing
+this module registers /tune (web_video_server does so at start-up).
 """
 import json
 
@@ -260,3 +261,12 @@ load();
 </script>
 </body></html>
 """
+
+
+def _ros_log(level, text):
+    import rospy
+    {"error": rospy.logerr, "warn": rospy.logwarn, "info": rospy.loginfo}.get(level, rospy.logdebug)(text)
+
+
+# web_video_server imports this module at start-up (after rospy.init_node): that serves /tune.
+install(RosBackend(), _ros_log)
