@@ -19,11 +19,13 @@ from std_msgs.msg import Int32MultiArray, String
 from vision_msgs.msg import Detection2DArray
 
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
 from workshop.follow_me import protocol
 from workshop.follow_me.intake import CommandIntake
-from workshop.follow_me.log_throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 from workshop.follow_me.mqtt_link import MqttLink, is_trouble
 from workshop.follow_me.tracker import Box
+from workshop.cfg import FollowMeVisionConfig
 from workshop.follow_me.vision import FollowMeVision
 
 
@@ -61,7 +63,9 @@ class FollowMeVisionNode(object):
                 right_of_px=get_param("~right_of_px", 330.0, float)))
         self.image_size = (640, 480)
         self.lock = threading.Lock()
-        self.throttle = LogThrottle(get_param("~log_throttle_s", 2.0, float, 0.0))
+        # Live tuning (cfg/FollowMeVision.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(FollowMeVisionConfig, self._apply_tunables)
+        self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.client_id = get_param("~mqtt_client_id", "follow_me_vision_%d" % os.getpid(), str)
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
@@ -88,6 +92,13 @@ class FollowMeVisionNode(object):
         self.status_timer = rospy.Timer(rospy.Duration(1.0), self._on_timer)
         rospy.loginfo("follow_me_vision ready: MQTT %s:%d topic %s; waiting for the gesture or activate",
                       self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+
+    def _apply_tunables(self, values):
+        with self.lock:
+            for name, value in values.items():
+                for part in (self.vision, self.vision.rules, self.vision.tracker):
+                    if hasattr(part, name):
+                        setattr(part, name, value)
 
     def _shutdown(self):
         """A vision program that is stopped while following says so: the robot stops at once
@@ -118,7 +129,7 @@ class FollowMeVisionNode(object):
             rospy.logwarn(e)
 
     def _log(self, level, key, text):
-        line = self.throttle(key, text)
+        line = self.throttle.text(key, text)
         if line is not None:
             level(line)
 

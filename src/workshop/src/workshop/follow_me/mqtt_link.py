@@ -24,7 +24,7 @@ import time
 import paho.mqtt.client as mqtt
 
 from . import protocol
-from .log_throttle import LogThrottle
+from morbot_common.log_throttle import LogThrottle
 
 HEALTH_TOPIC_ROOT = "follow_me/health"
 
@@ -98,7 +98,7 @@ class MqttLink(object):
         self.connects = 0
         self.restarts = 0           # paho clients replaced by the supervisor
         self.handler_errors = 0     # exceptions caught in on_message
-        self._errors = LogThrottle(error_log_period_s)
+        self._errors = LogThrottle(period_s=error_log_period_s)
         self._auth = (username, password)
         self._tls = (tls_ca_file, tls_cert_file, tls_key_file, tls_insecure)
         self._reconnect = (float(reconnect_min_s), float(max(reconnect_max_s, reconnect_min_s)))
@@ -249,7 +249,7 @@ class MqttLink(object):
             self._on_message_cb(message.payload)
         except Exception as exc:  # noqa: BLE001 - whatever it is, the network thread must live
             self.handler_errors += 1
-            line = self._errors(type(exc).__name__, "error while handling an MQTT message (%d bytes): %s: %s"
+            line = self._errors.text(type(exc).__name__, "error while handling an MQTT message (%d bytes): %s: %s"
                                 % (len(message.payload), type(exc).__name__, str(exc)[:200]))
             if line is not None:
                 self._on_status(line)
