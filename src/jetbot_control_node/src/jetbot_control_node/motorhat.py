@@ -68,17 +68,18 @@ class RawI2CBus(object):
 def open_i2c_bus(bus_number):
     """smbus2 if installed, else smbus (python3-smbus), else raw /dev/i2c-N.
 
-    Raises OSError naming the device when the bus does not exist (e.g. not a Jetson)."""
-    try:
-        import smbus2
-        return smbus2.SMBus(bus_number)
-    except ImportError:
-        pass
-    try:
-        import smbus
-        return smbus.SMBus(bus_number)
-    except ImportError:
-        pass
+    Raises OSError naming the device when the bus does not exist (e.g. not a Jetson): the smbus
+    modules' own errors do not say which file they tried."""
+    for module_name in ("smbus2", "smbus"):
+        try:
+            module = __import__(module_name)
+        except ImportError:
+            continue
+        try:
+            return module.SMBus(bus_number)
+        except OSError as exc:
+            raise OSError(exc.errno, "%s: %s" % ("/dev/i2c-%d" % bus_number,
+                                                 exc.strerror or exc)) from exc
     return RawI2CBus(bus_number)
 
 
