@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+from morbot_common.stop_reason import StopReason
 from workshop.seg_drive_law import FloorDriveLaw
 
 W, H = 640, 480
@@ -11,7 +12,7 @@ W, H = 640, 480
 def test_floor_straight_ahead_drives_straight_at_0_002_per_px():
     law = FloorDriveLaw()
     linear, angular, reason = law.compute((320.0, 280.0), W, H)
-    assert reason == ""
+    assert reason is StopReason.DRIVING
     assert linear == pytest.approx(0.002 * 200.0)      # distance 200 px -> 0.4
     assert angular == pytest.approx(0.0)
 
@@ -42,7 +43,7 @@ def test_no_floor_no_image_size_or_nan_stop():
     law = FloorDriveLaw()
     assert law.compute(None, W, H)[:2] == (0.0, 0.0)
     assert law.compute((320.0, 200.0), 0, 0)[:2] == (0.0, 0.0)
-    assert "image size" in law.compute((320.0, 200.0), 0, 0)[2]
+    assert law.compute((320.0, 200.0), 0, 0)[2] is StopReason.NO_IMAGE_SIZE
     assert law.compute((float("nan"), 200.0), W, H)[:2] == (0.0, 0.0)
     assert law.compute((320.0, float("inf")), W, H)[:2] == (0.0, 0.0)
 
@@ -60,9 +61,10 @@ def test_constants_are_parameters():
 def test_metric_distance_stops_below_the_safety_distance_and_scales_speed_in_metres():
     law = FloorDriveLaw(use_metric_distance=True, safety_distance_m=0.25, metric_linear_gain=0.5)
     linear, angular, reason = law.compute((320.0, 440.0), W, H, ahead_m=1.2)   # 40 px: pixel rule would stop
-    assert reason == "" and linear == pytest.approx(0.6) and angular == pytest.approx(0.0)
+    assert reason is StopReason.DRIVING and linear == pytest.approx(0.6) and angular == pytest.approx(0.0)
     linear, angular, reason = law.compute((320.0, 200.0), W, H, ahead_m=0.2)
-    assert (linear, angular) == (0.0, 0.0) and "0.20 m" in reason
+    assert (linear, angular) == (0.0, 0.0) and reason is StopReason.DEAD_END
+    assert "0.20 m" in law.last_detail
     assert law.compute((320.0, 200.0), W, H, ahead_m=None)[:2] == (0.0, 0.0)   # no metres: stop
     # the default stays the pixel rule, whatever ahead_m says
     assert FloorDriveLaw().compute((320.0, 440.0), W, H, ahead_m=3.0)[:2] == (0.0, 0.0)
@@ -73,11 +75,11 @@ def test_search_turn_turns_in_place_when_blocked_and_gives_up_after_a_full_turn(
     full = 2 * math.pi / 1.26                                   # ~4.99 s
     assert law.compute((320.0, 280.0), W, H, now_s=0.0)[0] > 0  # floor: drives
     linear, angular, reason = law.compute(None, W, H, now_s=1.0)
-    assert (linear, angular) == (0.0, 0.1) and reason.startswith("searching")
+    assert (linear, angular) == (0.0, 0.1) and reason is StopReason.SEARCHING
     linear, angular, _ = law.compute(None, W, H, now_s=1.0 + full - 0.1)
     assert (linear, angular) == (0.0, 0.1)                      # still within one turn
     linear, angular, reason = law.compute(None, W, H, now_s=1.0 + full + 0.1)
-    assert (linear, angular) == (0.0, 0.0) and reason.startswith("gave up")
+    assert (linear, angular) == (0.0, 0.0) and reason is StopReason.GAVE_UP
     assert law.compute(None, W, H, now_s=100.0)[:2] == (0.0, 0.0)   # stays given up
     # floor again: drives, and a new block starts a new search
     assert law.compute((320.0, 280.0), W, H, now_s=101.0)[0] > 0

@@ -23,6 +23,8 @@ Options (off by default, so the law above is what runs):
 """
 import math
 
+from morbot_common.stop_reason import StopReason
+
 # The original workshop script's constants.
 ORIGINAL_SAFETY_DISTANCE_PX = 80.0
 ORIGINAL_LINEAR_GAIN = 0.002
@@ -37,7 +39,7 @@ class FloorDriveLaw:
     linear_gain: linear.x per px of distance; max_linear: its upper limit (motor units).
     angular_gain: angular.z per unit of (W/2 - cx)/W.
     max_angular: |angular.z| limit (the original has none: inf).
-    reason is '' while driving, else why the robot stops (for a throttled log line).
+    reason: a StopReason (DRIVING while driving); last_detail: its text for the log line.
     """
 
     def __init__(self, safety_distance_px=ORIGINAL_SAFETY_DISTANCE_PX,
@@ -58,6 +60,7 @@ class FloorDriveLaw:
         self.search_yaw_rate_radps = float(search_yaw_rate_radps)
         self._search_start_s = None
         self._gave_up = False
+        self.last_detail = ""
 
     @property
     def full_turn_s(self):
@@ -69,45 +72,52 @@ class FloorDriveLaw:
         """-> (linear_x, angular_z, reason). ahead_m: the floor's far end straight ahead (m) or
         None (used with use_metric_distance); now_s: the time in s (needed by search_turn)."""
         linear, angular, reason = self._drive(centroid_px, width_px, height_px, ahead_m)
-        if not self.search_turn or now_s is None or reason == "no image size yet":
+        if not self.search_turn or now_s is None or reason == StopReason.NO_IMAGE_SIZE:
             return linear, angular, reason
-        if not reason:
+        if reason == StopReason.DRIVING:
             self._search_start_s, self._gave_up = None, False
             return linear, angular, reason
+        blocked = "%s%s" % (reason, (": " + self.last_detail) if self.last_detail else "")
         if self._gave_up:
-            return 0.0, 0.0, "gave up: no floor found in a full turn (%s)" % reason
+            return self._stop(StopReason.GAVE_UP, blocked)
         if self._search_start_s is None:
             self._search_start_s = float(now_s)
         elapsed = float(now_s) - self._search_start_s
         if elapsed >= self.full_turn_s:
             self._gave_up = True
-            return 0.0, 0.0, "gave up: no floor found in a full turn (%s)" % reason
+            return self._stop(StopReason.GAVE_UP, blocked)
         turned_deg = math.degrees(elapsed * abs(self.search_yaw_rate_radps))
-        return 0.0, self.search_angular, "searching: turning in place for floor, %.0f of 360 deg " \
-            "(%s)" % (turned_deg, reason)
+        self.last_detail = "%.0f of 360 deg (%s)" % (turned_deg, blocked)
+        return 0.0, self.search_angular, StopReason.SEARCHING
 
     def _drive(self, centroid_px, width_px, height_px, ahead_m):
         if not width_px or not height_px or width_px <= 0 or height_px <= 0:
-            return 0.0, 0.0, "no image size yet"
+            return self._stop(StopReason.NO_IMAGE_SIZE)
         if centroid_px is None:
-            return 0.0, 0.0, "no floor seen"
+            return self._stop(StopReason.NO_FLOOR)
         cx, cy = float(centroid_px[0]), float(centroid_px[1])
         if not (math.isfinite(cx) and math.isfinite(cy)):
-            return 0.0, 0.0, "floor centroid is not a finite number"
+            return self._stop(StopReason.BAD_INPUT, "floor centroid is not a finite number")
         half_w = width_px / 2.0
         if self.use_metric_distance:
             if ahead_m is None or math.isnan(ahead_m):
-                return 0.0, 0.0, "no floor distance in metres (segnet without camera geometry?)"
+                return self._stop(StopReason.BAD_INPUT, "no floor distance in metres "
+                                  "(segnet without camera geometry?)")
             if ahead_m < self.safety_distance_m:
-                return 0.0, 0.0, "floor ends %.2f m ahead (< %.2f m): stop" % (
-                    ahead_m, self.safety_distance_m)
+                return self._stop(StopReason.DEAD_END, "%.2f m ahead (< %.2f m)" % (
+                    ahead_m, self.safety_distance_m))
             linear = min(max(self.metric_linear_gain * ahead_m, 0.0), self.max_linear)
         else:
             distance_px = math.hypot(cx - half_w, cy - height_px)
             if distance_px < self.safety_distance_px:
-                return 0.0, 0.0, "floor ends %.0f px ahead (< %.0f px): stop" % (
-                    distance_px, self.safety_distance_px)
+                return self._stop(StopReason.DEAD_END, "%.0f px ahead (< %.0f px)" % (
+                    distance_px, self.safety_distance_px))
             linear = min(max(self.linear_gain * distance_px, 0.0), self.max_linear)
         angular = self.angular_gain * (half_w - cx) / float(width_px)
         angular = max(-self.max_angular, min(self.max_angular, angular))
-        return linear, angular, ""
+        self.last_detail = ""
+        return linear, angular, StopReason.DRIVING
+
+    def _stop(self, reason, detail=""):
+        self.last_detail = detail
+        return 0.0, 0.0, reason
