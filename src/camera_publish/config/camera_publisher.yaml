@@ -18,3 +18,4 @@ retry_initial_s: 0.5       # first retry delay after a failed open, s (doubles e
 retry_max_s: 5.0           # cap of the retry delay, s
 failures_before_reopen: 3  # failed reads in a row before the source is closed and reopened
 image_size_period_s: 1.0   # /image_size is latched and also re-sent with this period, s (0 = only on change)
+jpeg_quality: 80           # JPEG quality (1-100) of camera/image_raw/compressed, encoded only while subscribed

@@ -1,18 +1,19 @@
 #!/usr/bin/env python3
 """camera_publisher: a camera (CSI, webcam, file, GStreamer, URL) -> /camera/image_raw + /image_size.
 
+Also /camera/image_raw/compressed (JPEG, ~jpeg_quality), encoded only while someone subscribes.
+
 Thin ROS wrapper around camera_publish.sources.CaptureLoop; see the package README for params.
 """
 import os
 import threading
 
 import rospy
-from sensor_msgs.msg import Image
 from std_msgs.msg import Int32MultiArray
 
 from camera_publish.sources import Backoff, CaptureLoop, make_source
-from morbot_common.image_codec import array_to_image
 from morbot_common.ros_params import get_param
+from morbot_common.transport import CameraImagePublisher
 
 
 class CameraPublisherNode:
@@ -36,7 +37,9 @@ class CameraPublisherNode:
             timeout_s=get_param("~timeout_s", 5.0, float, minimum=0.1))
         backoff = Backoff(get_param("~retry_initial_s", 0.5, float, minimum=0.01),
                           get_param("~retry_max_s", 5.0, float, minimum=0.01))
-        self.image_pub = rospy.Publisher("camera/image_raw", Image, queue_size=1)
+        # camera/image_raw (always) and camera/image_raw/compressed (JPEG, only for a subscriber)
+        self.image_pub = CameraImagePublisher(
+            "camera/image_raw", jpeg_quality=get_param("~jpeg_quality", 80, int, 1, 100))
         # Latched: a node started later (ai_driver, seg_drive) gets the size at once.
         self.size_pub = rospy.Publisher("image_size", Int32MultiArray, queue_size=1, latch=True)
         self.size = None
@@ -75,7 +78,7 @@ class CameraPublisherNode:
 
     def publish_frame(self, frame, capture_time_s):
         stamp = rospy.Time.from_sec(capture_time_s)
-        self.image_pub.publish(array_to_image(frame, "bgr8", stamp=stamp, frame_id=self.frame_id))
+        self.image_pub.publish(frame, stamp, self.frame_id, always_raw=True)
         size = (int(frame.shape[1]), int(frame.shape[0]))
         if size != self.size:
             self.size = size

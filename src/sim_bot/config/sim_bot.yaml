@@ -30,3 +30,4 @@ gesture_amplitude: 0.6     # fraction of the billboard width
 # camera_tilt: 20.0        # deg, positive = looking down
 # camera_hfov: 62.0        # deg
 # camera_forward: 0.05     # m ahead of base_link
+jpeg_quality: 80           # JPEG quality (1-100) of <image_topic>/compressed, encoded only while subscribed

@@ -21,12 +21,12 @@ import numpy as np
 import tf2_ros
 from geometry_msgs.msg import Pose, PoseArray, PoseStamped, TransformStamped, Twist
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Image, LaserScan
+from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Int32MultiArray, String
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
 
-from morbot_common.image_codec import array_to_image
 from morbot_common.ros_params import get_param
+from morbot_common.transport import CameraImagePublisher
 from sim_bot import geometry
 from sim_bot.kinematics import make_model
 from sim_bot.lidar import Lidar2D
@@ -127,9 +127,9 @@ class SimBotNode:
         self._last_key = None
         self._last_image = None
         self._resync = False
-        self.pub_image = rospy.Publisher(get_param("~image_topic", "/camera/image_raw", str),
-                                         Image,
-                                         queue_size=1)
+        # the image topic and its JPEG twin <image_topic>/compressed, each only for a subscriber
+        self.pub_image = CameraImagePublisher(get_param("~image_topic", "/camera/image_raw", str),
+                                              jpeg_quality=get_param("~jpeg_quality", 80, int, 1, 100))
         self.pub_size = rospy.Publisher(get_param("~image_size_topic", "/image_size", str),
                                         Int32MultiArray, queue_size=1, latch=True)
         self.pub_odom = rospy.Publisher("/odom", Odometry, queue_size=5)
@@ -223,7 +223,7 @@ class SimBotNode:
                        for t, x, y, _, _ in self.sim.target_poses()]
         key = self._render_key(targets)
         stamp = rospy.Time.now()
-        if self.pub_image.get_num_connections() == 0:
+        if not self.pub_image.wanted():
             # Nobody watches the camera (e.g. a LiDAR-only test): keep /image_size, skip the
             # render and the 0.9 MB message.
             self.pub_size.publish(Int32MultiArray(data=[self.renderer.camera.width_px,
@@ -233,7 +233,7 @@ class SimBotNode:
             self._last_image = self.renderer.render(pose, targets)
             self._last_key = key
         img = self._last_image
-        self.pub_image.publish(array_to_image(img, "bgr8", stamp, self.frame_id))
+        self.pub_image.publish(img, stamp, self.frame_id)
         self.pub_size.publish(Int32MultiArray(data=[img.shape[1], img.shape[0]]))
 
     def publish_scan(self):

@@ -10,32 +10,37 @@ frame turns into:
     def on_bad_frame(self, msg):       # the frame could not be decoded (already logged)
     sys.exit(run_node("detectnet", DetectNetNode))   # init, build, spin, shut down
 
+~image_transport (raw | compressed) picks sensor_msgs/Image on the topic or CompressedImage on
+`<topic>/compressed`, as image_transport subscribers do (morbot_common.transport).
 Frames arriving while the worker is busy are dropped (newest only, see frame_worker). Every
 STATS_PERIOD_S it logs "<name>: F frames/s, M ms per frame, D dropped so far".
 """
 import rospy
-from sensor_msgs.msg import Image
 
 from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import BadImage, UnsupportedEncoding, image_to_bgr
+from morbot_common.transport import (FRAME_ERRORS, frame_to_bgr, read_transport_param,
+                                     subscribe_frames)
 
 LOG_PERIOD_S = 5.0     # throttle period of repeated warnings
 STATS_PERIOD_S = 30.0  # how often the frame rate is logged
-# rospy's default 64 kB receive buffer would queue a 900 kB frame in pieces, i.e. old frames.
-IMAGE_BUFF_SIZE_BYTES = 2 ** 24
 
 
 class CameraFrames:
     """Subscribes `topic` and calls on_frame(msg, bgr) on a worker thread for the newest frame.
 
+    transport: "raw" (sensor_msgs/Image on `topic`) or "compressed" (sensor_msgs/CompressedImage
+    on `topic`/compressed, JPEG or PNG); None reads the node's ~image_transport (default raw),
+    like an image_transport subscriber.
+
     name: prefix of the log lines (the node's short name) and the worker thread's name.
     on_bad_frame(msg): called (after a throttled error naming the topic) when the frame has an
-    unsupported encoding or inconsistent size; the node publishes its "nothing seen" message.
+    unsupported encoding or inconsistent size, or is an empty, corrupt or unknown-format
+    CompressedImage; the node publishes its "nothing seen" message.
     An exception escaping on_frame is logged (throttled) and the node keeps running.
     """
 
     def __init__(self, name, topic, on_frame, on_bad_frame, log_period_s=LOG_PERIOD_S,
-                 stats_period_s=STATS_PERIOD_S):
+                 stats_period_s=STATS_PERIOD_S, transport=None):
         self.name = name
         self.log_period_s = log_period_s
         self.stats_period_s = stats_period_s
@@ -43,16 +48,24 @@ class CameraFrames:
         self._on_bad_frame = on_bad_frame
         self.worker = NewestOnlyWorker(self._process, name=name, on_error=self.on_error)
         self._stats_last = (rospy.get_time(), 0, 0.0)  # (time s, frames processed, busy s)
-        self.sub = rospy.Subscriber(topic, Image, self.worker.submit, queue_size=1,
-                                    buff_size=IMAGE_BUFF_SIZE_BYTES, tcp_nodelay=True)
+        self._bad_logged = {}   # fault kind -> when it was last logged (s)
+        self.transport = transport or read_transport_param()
+        self.sub = subscribe_frames(topic, self.transport, self.worker.submit)
+        rospy.loginfo("%s: reading %s frames from %s", name, self.transport,
+                      self.sub.resolved_name)
 
     def _process(self, msg):
         """Worker thread: decode, hand over, log the rate now and then."""
         try:
-            bgr = image_to_bgr(msg)
-        except (UnsupportedEncoding, BadImage) as exc:
-            rospy.logerr_throttle(self.log_period_s, "%s: cannot use the frame on %s: %s"
-                                  % (self.name, self.sub.resolved_name, exc))
+            bgr = frame_to_bgr(msg)
+        except FRAME_ERRORS as exc:
+            # Throttled per kind of fault: a corrupt JPEG does not hide an unknown format.
+            now = rospy.get_time()
+            kind = type(exc).__name__
+            if now - self._bad_logged.get(kind, -1e9) >= self.log_period_s:
+                self._bad_logged[kind] = now
+                rospy.logerr("%s: cannot use the frame on %s: %s"
+                             % (self.name, self.sub.resolved_name, exc))
             self._on_bad_frame(msg)
             return
         self._on_frame(msg, bgr)

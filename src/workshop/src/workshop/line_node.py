@@ -5,8 +5,10 @@ topics) that both scripts would otherwise duplicate. The logic lives in line_det
 line_controller and line_target.
 
 Behaviour on bad input, for both nodes: an image that cannot be decoded (unexpected encoding,
-empty, size fields that disagree with the data) or no camera frame for `~frame_timeout_s`
--> zero Twist and a throttled error; the node keeps running and recovers on the next good frame.
+empty, size fields that disagree with the data; with ~image_transport compressed also an empty
+CompressedImage, an unknown `format`, corrupt JPEG data) or no camera frame for
+`~frame_timeout_s` -> zero Twist and a throttled error (throttled per kind of fault); the node
+keeps running and recovers on the next good frame.
 """
 import threading
 import time
@@ -16,8 +18,10 @@ from sensor_msgs.msg import Image
 
 from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.frame_worker import NewestOnlyWorker
-from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.image_codec import array_to_image
 from morbot_common.ros_params import get_param
+from morbot_common.transport import (FRAME_ERRORS, frame_to_bgr, read_transport_param,
+                                     subscribe_frames)
 from workshop.line_controller import LineController
 from workshop.line_detector import DEFAULT_COLOR, detector_from_color, draw_overlay
 
@@ -56,6 +60,7 @@ def read_line_params(default_color=DEFAULT_COLOR):
         "bands": [(tuple(int(v) for v in lo), tuple(int(v) for v in hi)) for lo, hi in detector.bands],
         "frame_timeout_s": get_param("~frame_timeout_s", 0.5, float, 0.05),
         "image_topic": get_param("~image_topic", "/camera/image_raw", str),
+        "image_transport": read_transport_param(),   # raw | compressed (<image_topic>/compressed)
         "cmd_vel_topic": get_param("~cmd_vel_topic", "cmd_vel", str),
         "overlay_topic": get_param("~overlay_topic", "line_follower/overlay_image", str),
     }
@@ -78,15 +83,16 @@ class LineFollowNode:
         self.cmd_pub = CmdVelPublisher(self.settings["cmd_vel_topic"])
         self.overlay_pub = rospy.Publisher(self.settings["overlay_topic"], Image, queue_size=1)
         self._worker = NewestOnlyWorker(self._process, name="line_follow", on_error=self._on_error)
-        self._sub = rospy.Subscriber(self.settings["image_topic"], Image, self._worker.submit,
-                                     queue_size=1, buff_size=2 ** 24, tcp_nodelay=True)
+        self._bad_logged = {}   # fault kind -> when it was last logged (monotonic s)
+        self._sub = subscribe_frames(self.settings["image_topic"], self.settings["image_transport"],
+                                     self._worker.submit)
         self._timer = rospy.Timer(rospy.Duration(0.2), self._watchdog)
         rospy.on_shutdown(self._shutdown)
         rospy.loginfo("%s: following %s line (HSV bands %s), kp=%g damping=%g speed=%g, roi from %.0f%% of"
                       " the height, on %s -> %s", rospy.get_name(), self.settings["line_color"],
                       self.settings["bands"], self.controller.kp, self.controller.damping,
                       self.controller.linear_speed, 100 * self.detector.roi_top_fraction,
-                      self.settings["image_topic"], self.cmd_pub.resolved_name)
+                      self._sub.resolved_name, self.cmd_pub.resolved_name)
 
     # --- publishing -----------------------------------------------------------------------------
     def publish_cmd(self, linear_x, angular_z):
@@ -103,11 +109,14 @@ class LineFollowNode:
         start = time.monotonic()
         self._last_frame_s = start
         try:
-            bgr = image_to_bgr(msg)
-        except (UnsupportedEncoding, BadImage) as exc:
+            bgr = frame_to_bgr(msg)
+        except FRAME_ERRORS as exc:
             self.stop()
-            rospy.logerr_throttle(LOG_PERIOD_S, "%s: bad camera frame, robot stopped: %s"
-                                  % (rospy.get_name(), exc))
+            kind = type(exc).__name__
+            if start - self._bad_logged.get(kind, -1e9) >= LOG_PERIOD_S:
+                self._bad_logged[kind] = start
+                rospy.logerr("%s: bad camera frame on %s, robot stopped: %s"
+                             % (rospy.get_name(), self._sub.resolved_name, exc))
             return
         detection = self.detector.detect(bgr)
         # Decide and publish under the lock that stop() takes: a target reported while this
@@ -146,7 +155,7 @@ class LineFollowNode:
         if last is None or time.monotonic() - last > self.settings["frame_timeout_s"]:
             self.stop()
             rospy.logwarn_throttle(LOG_PERIOD_S, "%s: no camera frame on %s for %.1f s, robot stopped"
-                                   % (rospy.get_name(), self.settings["image_topic"],
+                                   % (rospy.get_name(), self._sub.resolved_name,
                                       self.settings["frame_timeout_s"]))
 
     def _shutdown(self):
