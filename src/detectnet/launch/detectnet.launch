@@ -6,7 +6,9 @@
   <arg name="threshold" default="0.5"/>
   <arg name="overlay_flags" default="box,labels,conf"/>
   <arg name="input_topic" default="/camera/image_raw"/>
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
   <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam command="load" file="$(find detectnet)/config/detectnet.yaml"/>
     <param name="model_name" value="$(arg model_name)"/>
     <param name="model_path" value="$(arg model_path)"/>

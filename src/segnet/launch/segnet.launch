@@ -5,7 +5,9 @@
   <arg name="config" default="$(find segnet)/config/segnet_node.yaml"/>
   <arg name="method" default="appearance"/>
   <arg name="model_path" default=""/>
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
   <node pkg="segnet" type="segnet_ros_node.py" name="segnet_node" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="method" value="$(arg method)"/>
     <param name="model_path" value="$(arg model_path)"/>

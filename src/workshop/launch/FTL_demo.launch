@@ -21,7 +21,13 @@
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- detectnet reads raw images or camera/image_raw/compressed (JPEG) -->
+  <!-- Split across machines (docs/classroom.md): the robot runs robot:=true perception:=false,
+       a laptop runs robot:=false perception:=true image_transport:=compressed -->
+  <arg name="robot" default="true"/>              <!-- camera (or sim_bot), web_video_server, controller -->
+  <arg name="perception" default="true"/>         <!-- detectnet and AI_driver -->
 
+  <group if="$(arg robot)">
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
       <param name="camera_type" value="$(arg camera_type)"/>
@@ -43,18 +49,23 @@
     </node>
   </group>
 
+  </group>
+
+  <group if="$(arg perception)">
   <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen">
     <rosparam file="$(arg detectnet_config)" command="load"/>
     <param name="threshold" value="$(arg threshold)"/>
     <param name="model_path" value="$(arg model_path)"/>
+    <param name="image_transport" value="$(arg image_transport)"/>
   </node>
 
   <node pkg="workshop" type="ai_driver.py" name="AI_driver" output="screen">
     <rosparam file="$(arg config)" command="load"/>
     <param name="target_id" value="$(arg target_id)"/>
   </node>
+  </group>
 
-  <group if="$(arg with_controller)">
+  <group if="$(eval with_controller and robot)">
     <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>

@@ -17,6 +17,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -39,6 +40,7 @@
   </group>
 
   <node pkg="posenet" type="posenet_ros_node.py" name="posenet_node" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg posenet_config)" command="load"/>
     <param name="model_path" value="$(arg model_path)"/>
   </node>

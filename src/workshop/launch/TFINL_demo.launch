@@ -18,6 +18,7 @@
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -41,6 +42,7 @@
   </group>
 
   <node pkg="segnet" type="segnet_ros_node.py" name="segnet_node" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg segnet_config)" command="load"/>
     <param name="method" value="$(arg segnet_method)"/>
     <param name="model_path" value="$(arg model_path)"/>

@@ -13,6 +13,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -35,6 +36,7 @@
   </group>
 
   <node pkg="workshop" type="line_follow.py" name="line_follower" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="line_color" value="$(arg line_color)"/>
   </node>

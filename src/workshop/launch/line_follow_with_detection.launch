@@ -17,6 +17,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
 
   <group unless="$(arg sim)">
     <node pkg="camera_publish" type="camera_publisher.py" name="camera_publisher">
@@ -39,10 +40,12 @@
   </group>
 
   <node pkg="detectnet" type="detectnet_ros_node.py" name="detectnet" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam command="load" file="$(find detectnet)/config/detectnet.yaml"/>
   </node>
 
   <node pkg="workshop" type="line_follow_with_detection.py" name="line_follow_with_detection" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="target_id" value="$(arg target_id)"/>
     <param name="resume_after_s" value="$(arg resume_after_s)"/>
