@@ -3,6 +3,7 @@
 
 - the launch file's node (file source: test/data/quadrants_400x300.png, 15 fps, 320x240)
   publishes at the requested rate (+-10 %), bgr8, the right size and picture, and /image_size;
+- camera/image_raw/compressed carries the same frames as JPEG (same stamps, the same picture);
 - a missing webcam gives one error naming the device and costs almost no CPU while retrying;
 - an unknown camera_type is one clear error, and the node stays up;
 - a missing file keeps being retried and streams as soon as it appears;
@@ -23,9 +24,10 @@ import numpy as np
 import psutil
 import rospy
 import rostest
-from sensor_msgs.msg import Image
+from sensor_msgs.msg import CompressedImage, Image
 from std_msgs.msg import Int32MultiArray
 
+from morbot_common.compressed import decode_compressed
 from morbot_common.image_codec import array_to_image, image_to_bgr
 from morbot_common.testing import artifacts_dir
 
@@ -148,6 +150,32 @@ class TestCameraPublisher(unittest.TestCase):
         # Latched: a node that subscribes late still gets it at once.
         late = rospy.wait_for_message("/image_size", Int32MultiArray, timeout=2.0)
         self.assertEqual(list(late.data), [320, 240])
+
+    def test_1b_the_compressed_twin_carries_the_same_frames_as_jpeg(self):
+        images = Collector("/camera/image_raw", Image)
+        jpegs = Collector("/camera/image_raw/compressed", CompressedImage)
+        try:
+            self.assertTrue(jpegs.wait_for(1, 20.0), "no image on /camera/image_raw/compressed")
+            t_start = time.time()
+            time.sleep(2.0)
+            got = [m for t, m in jpegs.snapshot() if t >= t_start]
+            raw_stamps = set(m.header.stamp.to_nsec() for _, m in images.snapshot())
+        finally:
+            images.close()
+            jpegs.close()
+        print("compressed: %d JPEG frames in 2 s, %d bytes each (raw %d)"
+              % (len(got), len(got[-1].data), 320 * 240 * 3))
+        self.assertGreaterEqual(len(got), 24, "the JPEG twin must keep the camera's rate (15 Hz)")
+        msg = got[-1]
+        self.assertEqual(msg.format, "bgr8; jpeg compressed bgr8")
+        self.assertEqual(msg.header.frame_id, "camera")
+        self.assertEqual(msg.data[:2], b"\xff\xd8")
+        self.assertLess(len(msg.data), 320 * 240 * 3 / 10)
+        bgr = decode_compressed(msg)
+        self.assertEqual(bgr.shape, (240, 320, 3))
+        self.assertTrue(quadrant_colours_ok(bgr), "the JPEG shows the file's picture")
+        matched = sum(1 for m in got if m.header.stamp.to_nsec() in raw_stamps)
+        self.assertGreaterEqual(matched, len(got) - 2, "JPEG frames carry the raw frames' stamps")
 
     def test_2_missing_webcam_logs_one_error_and_retries_without_burning_cpu(self):
         node = Node("cam_missing", {"camera_type": "webcam", "device": "/dev/video99",
