@@ -72,6 +72,9 @@ def test_pure_helpers():
     assert nc.resolve("nosuch-host.invalid") == []
     assert nc._has_header("# comment\nHeader header\nfloat64 x")
     assert not nc._has_header("string data")
+    assert nc.resolve_topic("camera/image_raw") == "/camera/image_raw"
+    assert nc.resolve_topic("camera/image_raw", "/r1/") == "/r1/camera/image_raw"
+    assert nc.resolve_topic("/cmd_vel", "r1") == "/cmd_vel"
     blob = nc._pack_header({"topic": "/a", "md5sum": "*"})
     assert nc._parse_header(blob[4:]) == {"topic": "/a", "md5sum": "*"}
 

@@ -47,8 +47,11 @@ def read_transport_param(name="~image_transport", default="raw"):
 
 
 def subscribe_frames(base_topic, transport, callback, queue_size=1):
-    """A newest-frame Subscriber of base_topic (raw) or base_topic/compressed (compressed)."""
-    topic = transport_topic(base_topic, transport)
+    """A newest-frame Subscriber of base_topic (raw) or base_topic/compressed (compressed).
+
+    The base name is resolved first (namespace and remappings), as image_transport does: a
+    remapped `camera/image_raw:=/front/image_raw` reads /front/image_raw/compressed."""
+    topic = transport_topic(rospy.resolve_name(base_topic), transport)
     msg_type = CompressedImage if transport == "compressed" else Image
     return rospy.Subscriber(topic, msg_type, callback, queue_size=queue_size,
                             buff_size=IMAGE_BUFF_SIZE_BYTES, tcp_nodelay=True)

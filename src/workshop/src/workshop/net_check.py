@@ -419,12 +419,20 @@ def check_publisher(topic, node, node_uri, timeout_s, idle_level="warn"):
     return Finding("ok", "topic", text)
 
 
-def check_topics(uri, state, topics=None, timeout_s=DEFAULT_TIMEOUT_S):
-    """Findings for the given topics (names relative to the root; default: every published
-    topic, at most MAX_TOPICS), every publisher checked in parallel."""
+def resolve_topic(name, namespace=""):
+    """A topic name as the master lists it: relative names go under namespace (ROS_NAMESPACE)."""
+    if name.startswith("/"):
+        return name
+    parts = [p for p in (namespace or "").strip("/").split("/") + name.strip("/").split("/") if p]
+    return "/" + "/".join(parts)
+
+
+def check_topics(uri, state, topics=None, timeout_s=DEFAULT_TIMEOUT_S, namespace=""):
+    """Findings for the given topics (relative names under `namespace`, like ROS_NAMESPACE;
+    default: every published topic, at most MAX_TOPICS), every publisher checked in parallel."""
     pubs = dict((t, nodes) for t, nodes in state[0])
     if topics:
-        wanted = ["/" + t.lstrip("/") for t in topics]
+        wanted = [resolve_topic(t, namespace) for t in topics]
     else:
         wanted = sorted(pubs)[:MAX_TOPICS]
     proxy, _ = master_proxy(uri, timeout_s)
@@ -472,14 +480,15 @@ def run_checks(env=None, topics=None, timeout_s=DEFAULT_TIMEOUT_S, clock_check=T
     if state is not None:
         if clock_check:
             findings += check_clock(uri, timeout_s)
-        findings += check_topics(uri, state, topics, timeout_s)
+        findings += check_topics(uri, state, topics, timeout_s, env.get("ROS_NAMESPACE", ""))
     return findings
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="net_check", description=__doc__.split("\n")[0])
     parser.add_argument("--topic", action="append", default=[],
-                        help="check this topic only (repeatable; default: every published topic)")
+                        help="check this topic only (repeatable; a relative name goes under "
+                             "$ROS_NAMESPACE; default: every published topic)")
     parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT_S,
                         help="seconds per connection / per first message (default %(default)s)")
     parser.add_argument("--no-clock", action="store_true", help="skip the clock comparison")
