@@ -19,7 +19,6 @@ Run: source tools/env.sh && nice -n 10 python3 benchmarks/bench_image_transport.
 import argparse
 import io
 import math
-import os
 import sys
 import time
 
@@ -28,7 +27,6 @@ import numpy as np
 from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, spawn,
                       start_roscore)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GOAL_RATIO = 0.1
 GOAL_CODEC_MS = 5.0
 GOAL_FPS = 20.0

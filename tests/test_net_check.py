@@ -3,8 +3,6 @@ real publisher, a master under faketime for a clock offset. The multi-machine fa
 ROS_IP trap, a master behind a cut link) are made in tests/test_two_machines.py."""
 import os
 import shutil
-import socket
-import subprocess
 import sys
 import tempfile
 import time

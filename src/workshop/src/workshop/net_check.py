@@ -24,7 +24,6 @@ import json
 import os
 import socket
 import struct
-import sys
 import threading
 import time
 import xmlrpc.client
