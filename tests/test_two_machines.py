@@ -2,7 +2,8 @@
 
 "robot" (10.213.7.1) runs roscore, sim_bot and jetbot_controller (driver sim):
     ROS_MASTER_URI=http://10.213.7.1:<port> ROS_IP=10.213.7.1
-    roslaunch workshop FTL_demo.launch sim:=true with_controller:=true perception:=false
+    roslaunch workshop FTL_demo.launch sim:=true with_controller:=true perception:=false \
+        camera_rate:=15
 "laptop" (10.213.7.2) runs detectnet and AI_driver on the compressed camera topic:
     ROS_MASTER_URI=http://10.213.7.1:<port> ROS_IP=10.213.7.2
     roslaunch workshop FTL_demo.launch robot:=false image_transport:=compressed
@@ -17,7 +18,8 @@ still within 1 s. The camera -> /cmd_vel latency across the link is printed with
 rate and the JPEG frame rate and size (also in artifacts/two_machines/summary.json). Then net_check on
 the laptop, the link up again: no fault with the right environment; the faults made on purpose
 (ROS_IP unset, ROS_IP of the other machine, a robot node started without ROS_IP: the ROS_IP
-trap) are found with their one-line fixes; with the link down again: master unreachable.
+trap; a robot node whose clock runs 3 s ahead, with faketime) are found with their one-line
+fixes; with the link down again: master unreachable.
 
 Needs root (network namespaces), as CI runs; skipped otherwise. Namespaces, veth and every
 process are removed afterwards, also on failure. ~40 s.
@@ -44,6 +46,9 @@ ROBOT_NS, LAPTOP_NS = "robot_" + TAG, "laptop_" + TAG
 ROBOT_IF, LAPTOP_IF = ("vr" + TAG)[:15], ("vl" + TAG)[:15]
 TURN_LIMIT_S = 40.0     # from the first detection to facing the person
 STOP_LIMIT_S = 1.0      # link down -> the robot stands still
+# The detector runs well below 15 frames/s on a small PC: a 15 Hz camera loses nothing and leaves
+# the CPU to it (as docs/classroom.md advises for Wi-Fi too).
+CAMERA_RATE_HZ = 15
 HOLD_S = 2.0            # heading error <= 10 degrees this long before the link is cut
 FOLLOW_MIN_S = 3.0      # following at least this long (latency samples) before the walk
 
@@ -155,7 +160,7 @@ def machines():
         m.run_in(ROBOT_NS, ["roscore", "-p", str(m.port)], m.robot_env, "roscore.log")
         m.run_in(ROBOT_NS, ["roslaunch", "--wait", "workshop", "FTL_demo.launch", "sim:=true",
                             "with_controller:=true", "perception:=false", "web_video:=false",
-                            "world:=room_person_walk"], m.robot_env, "robot_launch.log")
+                            "world:=room_person_walk", "camera_rate:=%d" % CAMERA_RATE_HZ], m.robot_env, "robot_launch.log")
         m.run_in(ROBOT_NS, [sys.executable, os.path.join(REPO, "tests", "two_machines_probe.py"),
                             m.probe_file], m.robot_env, "probe.log")
         m.run_in(LAPTOP_NS, ["roslaunch", "--wait", "workshop", "FTL_demo.launch", "robot:=false",
@@ -339,6 +344,18 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
                                  if f["check"] == "topic" and "no publisher" not in f["text"]], 20.0, 0.5)
     assert findings and findings[0]["level"] == "fail", findings
     assert "ROS_IP trap" in findings[0]["text"] and "export ROS_IP" in findings[0]["fix"]
+
+    # a robot node on a clock 3 s ahead (libfaketime): its stamps look 3 s in the future here
+    if shutil.which("faketime"):
+        m.run_in(ROBOT_NS, ["faketime", "-f", "+3s", "rostopic", "pub", "-r", "10", "/ahead",
+                            "geometry_msgs/PointStamped", "{header: {stamp: now}}", "-s"],
+                 m.robot_env, "ahead_publisher.log")
+        findings = wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic",
+                                                            "ahead")[0]
+                                     if f["check"] in ("topic", "clock")
+                                     and "no publisher" not in f["text"]], 20.0, 0.5)
+        assert findings and findings[0]["level"] == "fail" and findings[0]["check"] == "clock", findings
+        assert "clock is 3.0 s ahead" in findings[0]["text"]
 
     # the link goes down: master unreachable
     m.link(False)
