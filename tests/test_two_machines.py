@@ -18,7 +18,8 @@ still within 1 s. The camera -> /cmd_vel latency across the link is printed with
 rate and the JPEG frame rate and size (also in artifacts/two_machines/summary.json). Then net_check on
 the laptop, the link up again: no fault with the right environment; the faults made on purpose
 (ROS_IP unset, ROS_IP of the other machine, a robot node started without ROS_IP: the ROS_IP
-trap; a robot node whose clock runs 3 s ahead, with faketime) are found with their one-line
+trap; one whose ROS_HOSTNAME does not resolve on the laptop; one whose clock runs 3 s ahead,
+with faketime) are found with their one-line
 fixes; with the link down again: master unreachable.
 
 Needs root (network namespaces), as CI runs; skipped otherwise. Namespaces, veth and every
@@ -344,6 +345,17 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
                                  if f["check"] == "topic" and "no publisher" not in f["text"]], 20.0, 0.5)
     assert findings and findings[0]["level"] == "fail", findings
     assert "ROS_IP trap" in findings[0]["text"] and "export ROS_IP" in findings[0]["fix"]
+
+    # a robot node started with a ROS_HOSTNAME that the laptop cannot resolve
+    named_env = dict(m.robot_env, ROS_HOSTNAME="jetbot-%s.invalid" % TAG)
+    named_env.pop("ROS_IP")
+    m.run_in(ROBOT_NS, ["rostopic", "pub", "-r", "5", "/named", "std_msgs/String", "hello"],
+             named_env, "named_publisher.log")
+    findings = wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic",
+                                                        "named", "--timeout", "1")[0]
+                                 if f["check"] == "topic" and "no publisher" not in f["text"]], 20.0, 0.5)
+    assert findings and findings[0]["level"] == "fail", findings
+    assert "which does not resolve here" in findings[0]["text"] and "ROS_IP trap" in findings[0]["text"]
 
     # a robot node on a clock 3 s ahead (libfaketime): its stamps look 3 s in the future here
     if shutil.which("faketime"):
