@@ -17,7 +17,7 @@ robot follows (moving), the laptop's link goes down (`ip link set ... down`): th
 still within 1 s. The camera -> /cmd_vel latency across the link is printed with the detection
 rate and the JPEG frame rate and size (also in artifacts/two_machines/summary.json). Then net_check on
 the laptop, the link up again: no fault with the right environment; the faults made on purpose
-(ROS_IP unset, ROS_IP of the other machine, a robot node started without ROS_IP: the ROS_IP
+(ROS_IP unset, ROS_IP of the other machine, ROS_IP of another interface, a robot node started without ROS_IP: the ROS_IP
 trap; one whose ROS_HOSTNAME does not resolve on the laptop; one whose clock runs 3 s ahead,
 with faketime) are found with their one-line
 fixes; with the link down again: master unreachable.
@@ -327,6 +327,14 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
     env_fail = [f for f in findings_of(findings, "env") if f["level"] == "fail"]
     assert rc == 1 and env_fail and "unset" in env_fail[0]["text"]
     assert env_fail[0]["fix"] == "export ROS_IP=%s" % LAPTOP_IP
+
+    # ROS_IP of another interface of the laptop (here an extra address on its loopback)
+    ip("-n", LAPTOP_NS, "addr", "add", "10.213.9.2/32", "dev", "lo")
+    env["ROS_IP"] = "10.213.9.2"
+    findings, rc = m.net_check(env, "--no-clock", "--topic", topic)
+    ip_warn = [f for f in findings_of(findings, "env") if f["level"] == "warn"]
+    assert ip_warn and "reaches the master from %s" % LAPTOP_IP in ip_warn[0]["text"], findings
+    assert ip_warn[0]["fix"] == "export ROS_IP=%s" % LAPTOP_IP
 
     # ROS_IP copied from the robot
     env["ROS_IP"] = ROBOT_IP

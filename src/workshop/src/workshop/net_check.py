@@ -164,6 +164,11 @@ def check_env(env, master_host=None, master_port=None):
             out.append(Finding("fail", "env", "ROS_IP=%s is loopback but the master is on another "
                                "machine, which cannot reach this one there" % ros_ip,
                                "export ROS_IP=%s" % suggest))
+        elif here and here != ros_ip:
+            out.append(Finding("warn", "env", "ROS_IP=%s is an address of this machine, but it "
+                               "reaches the master from %s: the master's network may not reach "
+                               "%s (two network interfaces?)" % (ros_ip, here, ros_ip),
+                               "export ROS_IP=%s" % here))
         else:
             out.append(Finding("ok", "env", "ROS_IP=%s is an address of this machine" % ros_ip))
         if ros_hostname:
