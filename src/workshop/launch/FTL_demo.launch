@@ -70,7 +70,7 @@
   </group>
 
   <group if="$(eval with_controller and robot)">
-    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
   </group>
