@@ -11,7 +11,6 @@ Both are ValueError subclasses whose text is fit for a log line.
 import warnings
 
 import numpy as np
-from cv_bridge import CvBridge, CvBridgeError
 
 # cv_bridge's encoder still calls numpy's tostring() (same bytes as tobytes()); numpy 1.x warns
 # on every call. The filter is limited to that message from cv_bridge.
@@ -32,7 +31,21 @@ _DECODERS = {
 SUPPORTED_ENCODINGS = tuple(_DECODERS)
 _ENCODE_DEFAULTS = {1: "mono8", 3: "bgr8", 4: "bgra8"}
 
-_bridge = CvBridge()
+_BRIDGE = []
+
+
+def _bridge():
+    """The shared CvBridge, created on first use: loading cv_bridge's C++ module takes 0.2-0.4 s,
+    which a node should not spend before its first log line (e.g. "camera not found")."""
+    if not _BRIDGE:
+        from cv_bridge import CvBridge
+        _BRIDGE.append(CvBridge())
+    return _BRIDGE[0]
+
+
+def _bridge_error():
+    from cv_bridge import CvBridgeError
+    return CvBridgeError
 
 
 class UnsupportedEncoding(ValueError):
@@ -77,7 +90,7 @@ class _PackedImage:
 def image_to_array(msg):
     """Returns the image as an (h, w, channels) uint8 array of its own channel order."""
     channels, colour, row_bytes = _checked_layout(msg)
-    arr = _bridge.imgmsg_to_cv2(_packed(msg, colour, row_bytes), "passthrough")
+    arr = _bridge().imgmsg_to_cv2(_packed(msg, colour, row_bytes), "passthrough")
     return arr.reshape(int(msg.height), int(msg.width), channels)
 
 
@@ -86,9 +99,10 @@ def image_to_bgr(msg):
     _, colour, row_bytes = _checked_layout(msg)
     # bgr8 needs no conversion: cv_bridge's passthrough is a zero-copy, read-only view of the data.
     desired = "passthrough" if colour == "bgr8" else "bgr8"
+    bridge = _bridge()
     try:
-        return np.ascontiguousarray(_bridge.imgmsg_to_cv2(_packed(msg, colour, row_bytes), desired))
-    except CvBridgeError as e:  # not expected for the encodings above; keep the ValueError promise
+        return np.ascontiguousarray(bridge.imgmsg_to_cv2(_packed(msg, colour, row_bytes), desired))
+    except _bridge_error() as e:  # not expected for the encodings above; keep the ValueError promise
         raise UnsupportedEncoding("cannot convert %r to bgr8: %s" % (msg.encoding, e))
 
 
@@ -113,9 +127,10 @@ def array_to_image(array, encoding=None, stamp=None, frame_id=""):
     else:
         raise ValueError("cannot encode an image of shape %s" % (arr.shape,))
     encoding = encoding or _ENCODE_DEFAULTS[channels]
+    bridge = _bridge()
     try:
-        msg = _bridge.cv2_to_imgmsg(arr, encoding)
-    except (CvBridgeError, KeyError, TypeError, RuntimeError) as e:
+        msg = bridge.cv2_to_imgmsg(arr, encoding)
+    except (_bridge_error(), KeyError, TypeError, RuntimeError) as e:
         raise ValueError("cannot encode a %d-channel image as %r: %s" % (channels, encoding, e))
     if stamp is not None:
         msg.header.stamp = stamp
