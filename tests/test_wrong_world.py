@@ -60,3 +60,23 @@ def test_wrong_world_ends_the_scenario_launch_with_a_did_you_mean_line():
     # the other nodes were started and then taken down with it
     assert "process[AI_driver" in out and "[AI_driver-" in out.split("REQUIRED process")[1]
     assert elapsed_s < 60.0
+
+
+def test_demo_with_a_wrong_world_stops_and_says_no_plot_was_written(tmp_path):
+    port = free_port()
+    plot = tmp_path / "plot.png"
+    plot.write_bytes(b"an old plot")          # a plot from an earlier run must not be reported
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
+               ROS_HOME=str(tmp_path / "ros_home"), DEMO_PLOT=str(plot), DEMO_SECONDS="60")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    proc = subprocess.Popen([os.path.join(root, "tools", "demo.sh"), "world:=room_persn", "web_port:=0",
+                             "web_address:=127.0.0.1"], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        out, _ = proc.communicate(timeout=90)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert "did you mean world:=room_person" in out, out[-3000:]
+    assert out.rstrip().splitlines()[-1].startswith("[demo] no trajectory plot was written"), out[-3000:]
+    assert not plot.exists()

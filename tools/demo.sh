@@ -4,13 +4,14 @@
 # (sim_bot's start_motion service) and the robot follows. Extra arguments go to roslaunch,
 # e.g.  tools/demo.sh with_controller:=false   (watch /cmd_vel, the sim robot stays put).
 # DEMO_SECONDS=60 stops it after a minute (for headless runs); otherwise Ctrl+C stops it.
-# The trajectory plot is written to artifacts/demo/ftl_trajectory.png when it stops.
+# The trajectory plot is written to artifacts/demo/ftl_trajectory.png when it stops, and the
+# last line says where (or that none was written).
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
 source "$ROOT/tools/env.sh"
-mkdir -p "$ROOT/artifacts/demo"
-plot="$ROOT/artifacts/demo/ftl_trajectory.png"
+plot="${DEMO_PLOT:-$ROOT/artifacts/demo/ftl_trajectory.png}"   # DEMO_PLOT=path: elsewhere
+mkdir -p "$(dirname "$plot")"
 rm -f "$plot"
 launch=(workshop FTL_demo.launch sim:=true plot:="$plot")
 # In the sim, as on the robot, nothing moves without the controller: the demo lets it drive
