@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmarks of follow-me (SPEC 7), no ROS master needed, printing figures:
+"""Benchmarks of follow-me (src/workshop/docs/follow_me.md), no ROS master needed, printing figures:
 
 1. Vision side: FollowMeVision.process() per frame with 1, 3 and 8 people (tracker, gestures,
    safety checks, rules), in ms and as a fraction of the 33 ms camera period.

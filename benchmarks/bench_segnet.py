@@ -4,7 +4,7 @@
 1. Per-frame time of the appearance method (decode + segment + centroid), and of the outputs
    (class mask, colour mask, overlay), on frames rendered by sim_bot in the lava_corridor world
    and on the Middlebury garage photo resized to 640x480; median and p95, and the frame rate
-   that allows (goal >= 30 fps: SPEC's camera rate).
+   that allows (goal >= 30 fps: the camera's 30 fps).
 2. Node throughput through a real roscore: the real segnet_ros_node.py is fed 640x480 bgr8
    frames at 60 Hz (twice the camera rate, so the node is the bottleneck) for N seconds;
    clouds received per second, with and without a subscriber to the overlay (which makes the

@@ -1,4 +1,4 @@
-"""Robot-side command state machine (SPEC 7.2) on hand-built commands and scans."""
+"""Robot-side command state machine (src/workshop/docs/follow_me.md) on hand-built commands and scans."""
 import pytest
 
 from workshop.follow_me import follower as fl
@@ -191,7 +191,7 @@ def test_forward_blocked_by_an_obstacle_short_of_the_person_sidesteps_to_the_fre
     core = active_core()
     drive(core, "forward", 0, 0.1, scan)
     core.on_scan(scan, 0.7)
-    out = core.step(0.7)  # the same command 0.6 s later, not renewed: no guessing, the SPEC scaling
+    out = core.step(0.7)  # the same command 0.6 s later, not renewed: no guessing, the front-distance scaling
     assert (out.vx_mps, out.vy_mps) == pytest.approx((0.6 * 0.05 / 1.3, 0.0)) and "sidestep" not in out.reason
 
 

@@ -1,4 +1,4 @@
-"""Arm gesture (SPEC 7.1): three widen/close oscillations of a person's box width."""
+"""Arm gesture (src/workshop/docs/follow_me.md): three widen/close oscillations of a person's box width."""
 from workshop.follow_me.gesture import GestureDetector
 
 FPS = 12.0

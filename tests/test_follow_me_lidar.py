@@ -1,5 +1,5 @@
-"""LiDAR sectors (SPEC 7.2): front |angle| > 160 (180 = ahead), sides 60..160, > 10 points blocks,
-front distance scales the forward speed."""
+"""LiDAR sectors (src/workshop/docs/follow_me.md): front |angle| > 160 (180 = ahead), sides
+60..160, > 10 points blocks, front distance scales the forward speed."""
 import math
 
 import numpy as np
@@ -47,7 +47,7 @@ def test_the_120_degrees_behind_are_not_scanned():
 
 
 def test_the_thesis_robot_frame_with_180_ahead():
-    # Scan 0..360 deg, 180 = straight ahead: the SPEC's |angle| > 160 is the front.
+    # Scan 0..360 deg, 180 = straight ahead: |angle| > 160 is the front.
     angles = np.arange(360.0)
     ranges = np.full(360, 5.0)
     ranges[(angles > 165) & (angles < 195)] = 0.3

@@ -1,5 +1,6 @@
-"""Vision-side rules (SPEC 7.1): box -> command thresholds, the angle formula, the JSON protocol,
-the safety checks and the whole waiting/following pipeline, on hand-built boxes."""
+"""Vision-side rules (src/workshop/docs/follow_me.md): box -> command thresholds, the angle
+formula, the JSON protocol, the safety checks and the whole waiting/following pipeline, on
+hand-built boxes."""
 import json
 import math
 

@@ -1,4 +1,5 @@
-"""Centroid tracker (SPEC 7.1): stable ids, 30-frame disappearance tolerance, no id swaps."""
+"""Centroid tracker (src/workshop/docs/follow_me.md): stable ids, 30-frame disappearance
+tolerance, no id swaps."""
 import math
 
 from workshop.follow_me.tracker import Box, CentroidTracker, merge_duplicates, overlap_of_smaller

@@ -1,4 +1,4 @@
-"""The HSV line detector of Follow The Line (SPEC 5.4) on synthetic frames with painted lines."""
+"""The HSV line detector of Follow The Line (docs/scenarios.md) on synthetic frames with painted lines."""
 import cv2
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The P controller with low-pass of Follow The Line (SPEC 5.4)."""
+"""The P controller with low-pass of Follow The Line (docs/scenarios.md)."""
 import math
 
 import pytest

@@ -1,4 +1,4 @@
-"""The two line launch files start the nodes SPEC 5.4/5.5 lists, with the with_controller and
+"""The two line launch files start the nodes docs/scenarios.md lists, with the with_controller and
 sim switches of docs/interfaces.md (parsed by roslaunch itself, nothing started)."""
 import subprocess
 

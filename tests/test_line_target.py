@@ -1,4 +1,4 @@
-"""Target logic of Looking For Something On The Line (SPEC 5.5): stop on sight, stay, resume."""
+"""Target logic of Looking For Something On The Line (docs/scenarios.md): stop on sight, stay, resume."""
 from types import SimpleNamespace as NS
 
 import pytest

@@ -1,4 +1,5 @@
-"""JetBot Twist mixing (SPEC §4): left = x - z, right = x + z, clamped to [-1, 1]."""
+"""JetBot Twist mixing (src/jetbot_control_node/README.md): left = x - z, right = x + z,
+clamped to [-1, 1]."""
 import math
 
 import pytest

@@ -1,4 +1,4 @@
-"""Yahboom ROS expansion board codec (SPEC §7.3): the worked examples byte for byte, corrupt
+"""Yahboom ROS expansion board codec (docs/rosmaster_protocol.md): the worked examples byte for byte, corrupt
 frames rejected, a noisy and split stream still decoded."""
 import math
 import random

@@ -1,4 +1,4 @@
-"""The Floor Is NOT Lava's control law (workshop.seg_drive_law), SPEC 5.3, with numbers."""
+"""The Floor Is NOT Lava's control law (workshop.seg_drive_law), docs/scenarios.md, with numbers."""
 import math
 
 import pytest

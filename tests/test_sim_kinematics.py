@@ -1,4 +1,5 @@
-"""sim_bot motion: the simulated robots move as the analytic kinematics say (SPEC §6, §7.3)."""
+"""sim_bot motion: the simulated robots move as the analytic kinematics say
+(src/sim_bot/README.md, docs/rosmaster_protocol.md)."""
 import math
 
 import pytest

@@ -15,7 +15,7 @@ REQUIRED_WORLDS = ["line_track_yellow", "line_track_black", "line_track_red", "l
                    "line_dead_end", "line_track_person", "room_person", "room_person_walk",
                    "face_close", "lava_corridor", "room_obstacles_walk", "empty_room"]
 
-# SPEC §5.4 HSV ranges (OpenCV: H 0..180, S and V 0..255).
+# docs/scenarios.md HSV ranges (OpenCV: H 0..180, S and V 0..255).
 HSV_RANGES = {
     "yellow": [((10, 100, 100), (40, 255, 255))],
     "black": [((0, 0, 0), (180, 255, 50))],

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Plots a follow-me run from the follower's CSV logs (SPEC 7.2): the robot's trajectory and the
-LiDAR front distance over time, with the commands it received.
+"""Plots a follow-me run from the follower's CSV logs (src/workshop/docs/follow_me.md): the
+robot's trajectory and the LiDAR front distance over time, with the commands it received.
 
     source tools/env.sh
     python3 tools/plot_follow_me_logs.py                      # newest run in $ROS_HOME/follow_me_logs

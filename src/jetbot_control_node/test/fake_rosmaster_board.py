@@ -4,7 +4,7 @@
     fake_rosmaster_board.py --link /tmp/ttyFAKE --record /tmp/frames.jsonl --voltage 11.7
 
 It opens a pty, points the symlink --link at its slave side (use that path as the controller's
-~port), and then behaves like the board (SPEC §7.3):
+~port), and then behaves like the board (docs/rosmaster_protocol.md):
   * decodes every host frame (FF FC ...) and appends one JSON line per frame to --record:
     {"t": monotonic s, "hex": "fffc0a12...", "func": 18, "motion": [car, vx, vy, vz]}
     (time.monotonic() is system-wide on Linux, so a test process can compare its own times);

@@ -1,5 +1,5 @@
 # Follow the Leader: parameters of ai_driver.py (node AI_driver), loaded by launch/FTL_demo.launch.
-# The law (SPEC 5.1): angular.z = -angular_gain * (center_x - width/2)
+# The law (docs/scenarios.md): angular.z = -angular_gain * (center_x - width/2)
 #                     linear.x  = -linear_gain * ((size_x + size_y)/2 - desired_size_fraction * width)
 # On the JetBot both are motor values (left = x - z, right = x + z, each in [-1, 1]).
 target_id: 1                  # class to follow: an id of detectnet/data/ssd_coco_labels.txt (1 person, 18 dog, 47 cup, ...) or a name ("dog")

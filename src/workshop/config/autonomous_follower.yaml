@@ -1,5 +1,6 @@
-# autonomous_follower (robot side of follow-me, SPEC 7.2). Speeds in m/s and rad/s, distances
-# in metres, times in seconds, angles in degrees. Loaded by launch/follow_me.launch.
+# autonomous_follower (robot side of follow-me, src/workshop/docs/follow_me.md). Speeds in m/s
+# and rad/s, distances in metres, times in seconds, angles in degrees. Loaded by
+# launch/follow_me.launch.
 
 # --- speeds ---------------------------------------------------------------------------------
 linear_speed_mps: 0.6            # forward speed when the front is clear beyond front_clearance_m
@@ -20,7 +21,7 @@ lateral_caution_m: 0.45          # side obstacles inside this: drift away while 
 front_clearance_m: 1.8           # full forward speed beyond this front distance
 backward_confirm_m: 0.7          # "backward" is executed only when the LiDAR sees something closer than this...
 backward_confirm_half_angle_deg: 35.0  # ... within this of straight ahead (the camera's half field of view + margin)
-front_half_angle_deg: 20.0       # front sector = +-20 deg (SPEC: |angle| > 160 with 180 ahead)
+front_half_angle_deg: 20.0       # front sector = +-20 deg (|angle| > 160 when 180 is ahead)
 laser_half_angle_deg: 120.0      # sides reach +-120 deg; the 120 deg behind are not used
 blocked_min_points: 10           # a sector is blocked by MORE than this many beams inside its distance
 scan_front_deg: 0.0              # scan angle that points straight ahead: 0 (REP 103, sim), 180 (thesis robot)

@@ -1,5 +1,6 @@
-# follow_me_vision (vision side of follow-me, SPEC 7.1). Pixels are in a 640x480 frame (boxes
-# from other frame sizes are scaled first), times in seconds. Loaded by launch/follow_me.launch.
+# follow_me_vision (vision side of follow-me, src/workshop/docs/follow_me.md). Pixels are in a
+# 640x480 frame (boxes from other frame sizes are scaled first), times in seconds. Loaded by
+# launch/follow_me.launch.
 
 person_class_id: 1               # "person" in the SSD COCO labels
 min_score: 0.65                  # detections below this confidence are ignored
@@ -23,7 +24,7 @@ gesture_max_height_change: 0.2   # box height changing more than this between fr
 gesture_max_shift_fraction: 0.35 # box centre jumping more than this x its width between frames: count restarts
 gesture_edge_margin_px: 3.0      # boxes cut by the left/right frame edge are not used for the gesture
 
-# commands from the target's box (SPEC 7.1)
+# commands from the target's box (src/workshop/docs/follow_me.md)
 backward_bottom_px: 465.0        # bottom edge at or below this line -> backward
 stop_bottom_px: 450.0            # 450..465 -> stop (and remember when)
 stop_hold_s: 0.7                 # no turning/forward commands this long after a stop

@@ -1,5 +1,5 @@
 # The Floor Is NOT Lava: parameters of seg_floor_drive.py (node seg_drive), loaded by launch/TFINL_demo.launch.
-# The law (SPEC 5.3), with (cx, cy) the floor centroid and (W/2, H) the bottom centre of the image:
+# The law (docs/scenarios.md), with (cx, cy) the floor centroid and (W/2, H) the bottom centre of the image:
 #   distance = hypot(cx - W/2, cy - H);  distance < safety_distance_px -> stop
 #   linear.x = clamp(linear_gain * distance, 0, max_linear);  angular.z = angular_gain * (W/2 - cx) / W
 # On the JetBot both are motor values (left = x - z, right = x + z, each in [-1, 1]).

@@ -1,5 +1,6 @@
 <launch>
-  <!-- Follow the Leader (SPEC 5.1): camera -> detectnet -> AI_driver -> /cmd_vel -> jetbot_controller.
+  <!-- Follow the Leader (docs/scenarios.md):
+       camera -> detectnet -> AI_driver -> /cmd_vel -> jetbot_controller.
        The robot turns towards a detected person (class target_id) and drives until the person's box
        has the desired size.
        On a JetBot:      roslaunch workshop FTL_demo.launch with_controller:=false   (watch /cmd_vel)

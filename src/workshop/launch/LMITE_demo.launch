@@ -1,5 +1,6 @@
 <launch>
-  <!-- Look Me In The Eyes (SPEC 5.2): camera -> posenet_node -> face_control -> /cmd_vel -> jetbot_controller.
+  <!-- Look Me In The Eyes (docs/scenarios.md):
+       camera -> posenet_node -> face_control -> /cmd_vel -> jetbot_controller.
        The robot turns so that the face stays where it was during the first 5 s.
        On a JetBot:      roslaunch workshop LMITE_demo.launch with_controller:=false   (watch /cmd_vel)
                          roslaunch workshop LMITE_demo.launch with_controller:=true    (let it turn)

@@ -1,5 +1,6 @@
 <launch>
-  <!-- The Floor Is NOT Lava (SPEC 5.3): camera -> segnet_node -> seg_drive -> /cmd_vel -> jetbot_controller.
+  <!-- The Floor Is NOT Lava (docs/scenarios.md):
+       camera -> segnet_node -> seg_drive -> /cmd_vel -> jetbot_controller.
        The robot drives towards the centroid of the floor it sees and stops where the floor ends.
        On a JetBot:      roslaunch workshop TFINL_demo.launch with_controller:=false   (watch /cmd_vel)
                          roslaunch workshop TFINL_demo.launch with_controller:=true    (let it drive)

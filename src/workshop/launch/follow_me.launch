@@ -1,5 +1,6 @@
 <launch>
-  <!-- Follow-me with LiDAR fusion over MQTT (SPEC 7): the ROSMASTER X3 person follower.
+  <!-- Follow-me with LiDAR fusion over MQTT, the ROSMASTER X3 person follower
+       (src/workshop/docs/follow_me.md).
        camera -> detectnet -> follow_me_vision ==MQTT robot/control==> autonomous_follower
        (+ /scan) -> /cmd_vel, /led -> jetbot_controller (rosmaster driver, or sim).
        On the robot:     roslaunch workshop follow_me.launch start_broker:=true with_controller:=true

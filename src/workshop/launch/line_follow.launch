@@ -1,5 +1,5 @@
 <launch>
-  <!-- Follow The Line (SPEC 5.4): camera -> line_follower -> /cmd_vel -> jetbot_controller.
+  <!-- Follow The Line (docs/scenarios.md): camera -> line_follower -> /cmd_vel -> jetbot_controller.
        On a JetBot:      roslaunch workshop line_follow.launch with_controller:=true
        In the simulator: roslaunch workshop line_follow.launch sim:=true with_controller:=true world:=line_track_red line_color:=red
        Watch http://<robot-ip>:8080/stream?topic=/line_follower/overlay_image -->

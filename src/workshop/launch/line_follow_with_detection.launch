@@ -1,5 +1,5 @@
 <launch>
-  <!-- Looking For Something On The Line (SPEC 5.5): follows the yellow line and stops when
+  <!-- Looking For Something On The Line (docs/scenarios.md): follows the yellow line and stops when
        detectnet sees the target class (target_id, 1 = person). ONE node drives cmd_vel: the
        workshop's second line_follower node fighting over cmd_vel is gone.
        On a JetBot:      roslaunch workshop line_follow_with_detection.launch with_controller:=true

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""autonomous_follower: the robot side of follow-me (SPEC 7.2).
+"""autonomous_follower: the robot side of follow-me (src/workshop/docs/follow_me.md).
 
 MQTT `robot/control` commands + /scan -> /cmd_vel (linear.x forward, linear.y sideways,
 angular.z) and the light-bar colour on /led, for jetbot_control_node's rosmaster (or sim)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""follow_me_vision: the vision side of follow-me (SPEC 7.1).
+"""follow_me_vision: the vision side of follow-me (src/workshop/docs/follow_me.md).
 
 /detections/info (vision_msgs/Detection2DArray) -> tracked people, activation gesture, safety
 checks -> JSON commands on the MQTT topic robot/control. It also listens on that topic, so an

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fault tests of follow-me (issue 13), each with a measured figure, against real processes:
+"""Fault tests of follow-me, each with a measured figure, against real processes:
 mosquitto on a free 127.0.0.1 port, autonomous_follower and follow_me_vision nodes, hand-made
 /detections/info (a person ahead) and /scan (a room with walls 5 m away) from this test.
 

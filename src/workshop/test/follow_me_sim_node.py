@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""End-to-end follow-me in the simulator (issue 13): world room_obstacles_walk (mecanum robot,
+"""End-to-end follow-me in the simulator: world room_obstacles_walk (mecanum robot,
 LiDAR, two boxes, a person who walks past them on /sim_bot/start_motion), the whole
 follow_me.launch (sim_bot, detectnet with the real NanoDet model, follow_me_vision,
 autonomous_follower, jetbot_controller's sim driver) against a real mosquitto on a free port.

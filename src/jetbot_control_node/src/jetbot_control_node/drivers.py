@@ -272,7 +272,7 @@ class _SerialDriver(Driver):
 
 class RosmasterDriver(_SerialDriver):
     """Yahboom ROS expansion board (ROSMASTER X3 ...): MOTION frames, light bar, buzzer, and the
-    auto-reported speeds and battery voltage (SPEC §7.3).
+    auto-reported speeds and battery voltage (docs/rosmaster_protocol.md).
 
     axis_signs (sx, sy, sz) multiply vx, vy, wz on the way to the board and the reported speeds
     on the way back, for boards whose axes are inverted relative to REP 103 (the thesis robot

@@ -1,6 +1,6 @@
 """Yahboom ROS expansion board (ROSMASTER X3 and friends) serial protocol, ROS-free.
 
-Frames (SPEC §7.3), 115200 baud 8N1, multi-byte values little-endian:
+Frames (docs/rosmaster_protocol.md), 115200 baud 8N1, multi-byte values little-endian:
 
     host -> board:  FF FC LEN FUNC payload... CHK
     board -> host:  FF FB LEN TYPE payload... CHK

@@ -1,4 +1,4 @@
-"""Keypoint names, ids and skeleton links of posenet/Pose2DArray (SPEC §3), ROS-free.
+"""Keypoint names, ids and skeleton links of posenet/Pose2DArray (docs/interfaces.md), ROS-free.
 
 The order is PoseNet resnet18-body's: the 17 COCO keypoints, then `neck` (id 17). Models that
 predict the 17 COCO keypoints (MoveNet) get `neck` as the midpoint of the two shoulders when both
@@ -20,7 +20,7 @@ NOSE, LEFT_EYE, RIGHT_EYE = 0, 1, 2
 LEFT_SHOULDER, RIGHT_SHOULDER = 5, 6
 NECK = 17
 
-# Skeleton links of SPEC §3 (0-based ids), drawn by the overlay.
+# Skeleton links (docs/interfaces.md) (0-based ids), drawn by the overlay.
 SKELETON_LINKS = (
     (15, 13), (13, 11), (16, 14), (14, 12), (11, 12), (5, 7), (6, 8), (7, 9), (8, 10),
     (1, 2), (0, 1), (0, 2), (1, 3), (2, 4), (3, 5), (4, 6), (17, 0), (17, 5), (17, 6),
@@ -29,7 +29,7 @@ SKELETON_LINKS = (
 
 
 def add_neck(points_xy, scores, threshold):
-    """Extends 17 COCO keypoints to the 18 of SPEC §3.
+    """Extends 17 COCO keypoints to the 18 of posenet/Pose2DArray.
 
     points_xy: (17, 2) or (18, 2) pixel coordinates; scores: (17,) or (18,) in 0..1.
     The neck is the shoulder midpoint, with the lower of the two shoulder scores, when both

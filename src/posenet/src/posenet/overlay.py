@@ -1,4 +1,4 @@
-"""The /pose_estimations/overlay image: keypoints and the SPEC §3 skeleton drawn on the frame.
+"""The /pose_estimations/overlay image: keypoints and the skeleton (docs/interfaces.md) drawn on the frame.
 
 overlay_flags (as jetson-inference's poseNet): comma-separated tokens `links` (skeleton lines),
 `keypoints` (dots), `boxes` (person boxes with the score), `none` (the plain frame).

@@ -1,4 +1,4 @@
-"""Follow the Leader (SPEC 5.1): the AI driver's control law, without ROS.
+"""Follow the Leader (docs/scenarios.md): the AI driver's control law, without ROS.
 
 The robot turns so that the target's box is centred, and drives so that the box has a desired
 size (a box that is too small means the target is far away):

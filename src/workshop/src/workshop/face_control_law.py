@@ -1,4 +1,4 @@
-"""Look Me In The Eyes (SPEC §5.2): keep a face at the image x where it was first seen. ROS-free.
+"""Look Me In The Eyes (docs/scenarios.md): keep a face at the image x where it was first seen. ROS-free.
 
     law = FaceControlLaw(FaceControlParams())
     angular_z = law.update(now_s, face_x_px(names, xs))      # None when no face keypoint

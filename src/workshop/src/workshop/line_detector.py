@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 
 # Colour name -> list of (lower HSV, upper HSV) bands, both ends inclusive (cv2.inRange).
-# The first four are the workshop's values (SPEC 5.4); red adds the wrap-around band at H=170..180.
+# The first four are the workshop's values (docs/scenarios.md); red adds the wrap-around band at H=170..180.
 COLOR_RANGES = {
     "yellow": [((10, 100, 100), (40, 255, 255))],
     "black": [((0, 0, 0), (180, 255, 50))],

@@ -1,6 +1,6 @@
 """The P controller of Follow The Line, with the workshop's low-pass ("damping").
 
-Control law (SPEC 5.4), per frame with a line centroid at column cx of a frame W pixels wide:
+Control law (docs/scenarios.md), per frame with a line centroid at column cx of a frame W pixels wide:
 
     error_px  = cx - W/2                      (positive: the line is right of the image centre)
     a_raw     = -kp * error_px                (angular.z; positive turns left, REP 103)

@@ -1,4 +1,4 @@
-"""The Floor Is NOT Lava (SPEC 5.3): drive towards the floor's centroid (ROS-free).
+"""The Floor Is NOT Lava (docs/scenarios.md): drive towards the floor's centroid (ROS-free).
 
 With (cx, cy) the centroid of the floor region in image pixels (x right, y down) and (W/2, H) the
 bottom centre of the image (where the robot stands):

@@ -1,4 +1,4 @@
-"""Follow-me with LiDAR fusion over MQTT (SPEC section 7), ROS-free logic.
+"""Follow-me with LiDAR fusion over MQTT (src/workshop/docs/follow_me.md), ROS-free logic.
 
 vision side:  tracker (stable person ids), gesture (arm widen/close x3), safety (collision and
               target-switch checks), vision_rules (box -> command), vision (the whole pipeline)

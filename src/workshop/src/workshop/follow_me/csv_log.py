@@ -1,4 +1,5 @@
-"""CSV logs of the follower (SPEC 7.2: commands and the LiDAR front distance, for later analysis).
+"""CSV logs of the follower: commands and the LiDAR front distance, for later analysis
+(src/workshop/docs/follow_me.md).
 
 Two files per run in log_dir, named with the start time:
     follow_me_commands_<YYYYmmdd-HHMMSS>.csv  one row per MQTT message (accepted or not)

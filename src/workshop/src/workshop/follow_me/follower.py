@@ -1,4 +1,5 @@
-"""The robot side of follow-me (SPEC 7.2): MQTT commands + LiDAR -> (vx, vy, wz) and the light bar.
+"""The robot side of follow-me: MQTT commands + LiDAR -> (vx, vy, wz) and the light bar
+(src/workshop/docs/follow_me.md).
 
 Units: m/s for vx (forward) and vy (sideways, + = left), rad/s for wz (+ = counter-clockwise),
 seconds for times, metres for distances, degrees for command angles.
@@ -26,7 +27,7 @@ LED_RED = (1.0, 0.0, 0.0)    # obstacle, error, emergency stop
 
 
 class FollowerParams(object):
-    """Every tunable of the follower, with the SPEC 7.2 defaults."""
+    """Every tunable of the follower, with the defaults of src/workshop/docs/follow_me.md."""
 
     def __init__(self, **kw):
         self.linear_speed_mps = 0.6       # forward speed with a clear front
@@ -194,7 +195,7 @@ class FollowerCore(object):
         sign = 1.0 if name == protocol.LEFT else -1.0  # left = +y and counter-clockwise
         if angle_deg < p.small_angle_deg:
             # Moving diagonally: the distance that matters is the one along the direction of
-            # travel, not straight ahead (the SPEC's front-distance scaling, turned that way).
+            # travel, not straight ahead (the front-distance scaling, turned that way).
             heading_deg = math.degrees(math.atan2(sign * p.lateral_speed_mps, p.linear_speed_mps))
             d_travel = self.scan.min_range_towards(heading_deg, self.front_half_angle_deg)
             if fresh_cmd and d_travel < p.front_obstacle_m + p.sidestep_margin_m and v_fwd > 0:
@@ -210,7 +211,7 @@ class FollowerCore(object):
         return 0.0, 0.0, sign * p.fast_angular_speed_rad_s, "%s %d deg: rotate fast" % (name, angle_deg)
 
     def _avoid(self, vx, vy, wz, why, scan, led, wants_forward):
-        """SPEC 7.2 obstacle rules on top of the commanded motion."""
+        """The obstacle rules (src/workshop/docs/follow_me.md) on top of the commanded motion."""
         p = self.p
         f, l, r = scan.front_blocked, scan.left_blocked, scan.right_blocked
         v_fwd = forward_speed(scan.d_front_m, p.linear_speed_mps, p.front_obstacle_m, p.front_clearance_m)

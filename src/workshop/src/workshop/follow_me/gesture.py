@@ -1,5 +1,5 @@
 """The activation / deactivation gesture: a person widens and closes their arms three times
-(SPEC 7.1), seen as oscillations of their bounding box's width.
+(src/workshop/docs/follow_me.md), seen as oscillations of their bounding box's width.
 
 The signal is the box aspect ratio w/h rather than the raw width, so a person walking towards
 or away from the camera (both sides grow or shrink together) does not look like a gesture.

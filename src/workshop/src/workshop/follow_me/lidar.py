@@ -1,6 +1,6 @@
-"""LiDAR sectors and the front distance (SPEC 7.2), ROS-free.
+"""LiDAR sectors and the front distance (src/workshop/docs/follow_me.md), ROS-free.
 
-SPEC angles are the thesis robot's scan angles, where 180 deg is straight ahead:
+In the scan angles of the original robot, where 180 deg is straight ahead:
 |angle| > 160 -> front (40 deg wide), 60..160 -> the two sides (100 deg each), the 120 deg behind
 not scanned. Here every beam is first turned into a bearing from straight ahead (0 = ahead,
 positive = to the robot's left, REP 103), so the same sectors read:

@@ -1,4 +1,4 @@
-"""The JSON commands on the MQTT topic `robot/control` (SPEC 7.1).
+"""The JSON commands on the MQTT topic `robot/control` (src/workshop/docs/follow_me.md).
 
     {"command": "activate"} | "deactivate" | "stop" | "emergency_stop"
     {"command": "left" | "right" | "forward" | "backward", "angle": <int degrees>}

@@ -1,4 +1,5 @@
-"""Safety checks of the vision side while following (SPEC 7.1), from boxes in 640x480 pixels.
+"""Safety checks of the vision side while following, from boxes in 640x480 pixels
+(src/workshop/docs/follow_me.md).
 
 collision_probability: another object (any class, not the target) close to the robot and in its
     path. Closeness comes from the bottom edge of its box (the lower in the image, the nearer on

@@ -1,4 +1,5 @@
-"""Centroid tracker: stable ids for the people a detector reports frame after frame (SPEC 7.1).
+"""Centroid tracker: stable ids for the people a detector reports frame after frame
+(src/workshop/docs/follow_me.md).
 
 Each frame, the new boxes are matched to the known tracks by centroid distance (closest pairs
 first, each track and each box used once, pairs farther apart than max_match_distance_px never

@@ -1,4 +1,5 @@
-"""The vision side of follow-me as one ROS-free object (SPEC 7.1): detections in, commands out.
+"""The vision side of follow-me as one ROS-free object: detections in, commands out
+(src/workshop/docs/follow_me.md).
 
     WAITING   --gesture by a person (or "activate" from outside)-->  FOLLOWING that person
     FOLLOWING --gesture by the target, "deactivate"/"emergency_stop" from outside,

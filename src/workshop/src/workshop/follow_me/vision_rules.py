@@ -1,4 +1,4 @@
-"""Commands from the target's box (SPEC 7.1), in a 640x480 frame.
+"""Commands from the target's box (src/workshop/docs/follow_me.md), in a 640x480 frame.
 
     y_bottom >= 465            -> backward   (the person is dangerously close)
     450 <= y_bottom < 465      -> stop       (close enough; the time is remembered)
@@ -31,7 +31,7 @@ def steering_angle_deg(cx_px, cy_px, centre_x_px=320.0, frame_height_px=480.0):
 
 
 class VisionCommandRules(object):
-    """Stateful (it remembers the last stop) box -> (command, angle_deg) rule of SPEC 7.1."""
+    """Stateful (it remembers the last stop) box -> (command, angle_deg) rule of the vision side."""
 
     def __init__(self, backward_bottom_px=465.0, stop_bottom_px=450.0, stop_hold_s=0.7,
                  left_of_px=310.0, right_of_px=330.0, centre_x_px=320.0, frame_height_px=480.0):
