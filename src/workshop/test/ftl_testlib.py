@@ -39,16 +39,19 @@ def geometry(robot, target, body_offset_m=0.0):
 
 
 class Recorder:
-    """Collects /sim_bot/state, /cmd_vel and /detections/info with receive times (s)."""
+    """Collects /sim_bot/state, /cmd_vel and /detections/info with receive times (s).
 
-    def __init__(self, cmd_topic="/cmd_vel"):
+    ns: the robot's namespace ("/r1"); empty: the root. cmd_topic is taken as given."""
+
+    def __init__(self, cmd_topic="/cmd_vel", ns=""):
         self.lock = threading.Lock()
         self.states = []   # (t, state dict)
         self.cmds = []     # (t, linear.x, angular.z)
         self.dets = []     # (t, stamp s, [(id, score, cx, cy, sx, sy)])
-        rospy.Subscriber("/sim_bot/state", String, self._on_state, queue_size=100)
+        ns = ns.rstrip("/")
+        rospy.Subscriber(ns + "/sim_bot/state", String, self._on_state, queue_size=100)
         rospy.Subscriber(cmd_topic, Twist, self._on_cmd, queue_size=100)
-        rospy.Subscriber("/detections/info", Detection2DArray, self._on_dets, queue_size=100)
+        rospy.Subscriber(ns + "/detections/info", Detection2DArray, self._on_dets, queue_size=100)
 
     def _on_state(self, msg):
         with self.lock:

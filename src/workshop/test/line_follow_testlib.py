@@ -12,14 +12,16 @@ from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the line_
 
 
 class GroundTruth:
-    """Records /sim_bot/state (sim_bot's ground truth) and /cmd_vel."""
+    """Records /sim_bot/state (sim_bot's ground truth) and /cmd_vel; ns: the robot's namespace
+    ("/r2"), empty: the root."""
 
-    def __init__(self):
+    def __init__(self, ns=""):
         self.lock = threading.Lock()
         self.states = []   # dicts: t (sim s), wall (receive s), x, y, yaw, v, wz, dist, collision, targets
         self.cmds = []     # (receive s, linear.x, angular.z)
-        rospy.Subscriber("/sim_bot/state", String, self._on_state, queue_size=100)
-        rospy.Subscriber("/cmd_vel", Twist, self._on_cmd, queue_size=100)
+        ns = ns.rstrip("/")
+        rospy.Subscriber(ns + "/sim_bot/state", String, self._on_state, queue_size=100)
+        rospy.Subscriber(ns + "/cmd_vel", Twist, self._on_cmd, queue_size=100)
 
     def _on_state(self, msg):
         s = json.loads(msg.data)
