@@ -37,7 +37,8 @@ def test_with_controller_false_starts_no_controller_and_true_does(launch, scenar
 def test_controller_drives_the_sim_robot_only_through_its_sim_driver(launch):
     p = params(launch, "sim:=true", "with_controller:=true")
     assert p["/jetbot_controller/driver"] == "sim"
-    assert p["/sim_bot/cmd_vel_topic"] == "/sim_bot/cmd_vel"
+    # relative: /sim_bot/cmd_vel at the root, /<ns>/sim_bot/cmd_vel in a robot namespace
+    assert p["/sim_bot/cmd_vel_topic"] == "sim_bot/cmd_vel"
     assert params(launch, "with_controller:=true")["/jetbot_controller/driver"] == "jetbot"
     assert params(launch)["/camera_publisher/camera_type"] == "jetbot"
 
