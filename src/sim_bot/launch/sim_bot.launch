@@ -14,7 +14,8 @@
   <arg name="scan_front_angle" default="0"/>     <!-- deg: scan angle straight ahead (180: thesis robot) -->
   <arg name="output" default="log"/>
   <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
-  <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="false">
+  <!-- required: a wrong world (or any other sim_bot failure) ends the whole launch -->
+  <node pkg="sim_bot" type="sim_bot.py" name="sim_bot" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find sim_bot)/config/sim_bot.yaml"/>
     <param name="world" value="$(arg world)"/>
     <param name="robot" value="$(arg robot)"/>
