@@ -140,7 +140,9 @@ class TwoRobotsSimTest(unittest.TestCase):
                     d.mean() < start[0] - 0.1:
                 settled_at = now
                 break
-        self.assertIsNotNone(settled_at, "r1 did not settle within %.0f s" % SETTLE_LIMIT_S)
+        self.assertIsNotNone(settled_at, "r1 did not settle within %.0f s: start %s, now %s, %.1f "
+                             "detections/s" % (SETTLE_LIMIT_S, start, track(ftl.states_between(0))[-1],
+                                               len(ftl.dets_between(t_start)) / SETTLE_LIMIT_S))
         time.sleep(WINDOW_S)
         hold = track(ftl.states_between(settled_at, rospy.get_time()))
         dist = np.array([w[0] for w in hold])
