@@ -12,7 +12,7 @@ from std_msgs.msg import Int32MultiArray
 
 from camera_publish.sources import Backoff, CaptureLoop, make_source
 from morbot_common.image_codec import array_to_image
-from morbot_common.names import prefixed_frame, tf_prefix_from_namespace
+from morbot_common.names import namespace_problem, prefixed_frame, tf_prefix_from_namespace
 from morbot_common.ros_params import get_param
 
 
@@ -23,6 +23,9 @@ class CameraPublisherNode:
         self.height = get_param("~height", 480, int, minimum=0)
         self.fps = get_param("~fps", 30.0, float, minimum=0.1, maximum=1000.0)
         self.flip = get_param("~flip", 0, int, minimum=0, maximum=7)
+        problem = namespace_problem(rospy.get_namespace())
+        if problem:      # roslaunch and rospy accept it, other ROS tools may not: say so once
+            rospy.logerr("camera_publisher: namespace %s: %s", rospy.get_namespace(), problem)
         # "camera" at the root, "<ns>/camera" under a namespace (~tf_prefix overrides the prefix).
         self.frame_id = prefixed_frame(
             get_param("~tf_prefix", tf_prefix_from_namespace(rospy.get_namespace()), str),

@@ -26,7 +26,7 @@ from std_msgs.msg import Int32MultiArray, String
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
 
 from morbot_common.image_codec import array_to_image
-from morbot_common.names import prefixed_frame, tf_prefix_from_namespace
+from morbot_common.names import namespace_problem, prefixed_frame, tf_prefix_from_namespace
 from morbot_common.ros_params import get_param
 from sim_bot import geometry
 from sim_bot.kinematics import make_model
@@ -122,6 +122,9 @@ class SimBotNode:
                       "odom": get_param("~odom_rate", 50.0, float, 0.0, 500.0),
                       "state": get_param("~state_rate", 20.0, float, 0.0, 200.0)}
         self.plot_path = get_param("~plot", "", str)
+        problem = namespace_problem(rospy.get_namespace())
+        if problem:      # roslaunch and rospy accept it, other ROS tools may not: say so once
+            rospy.logerr("sim_bot: namespace %s: %s", rospy.get_namespace(), problem)
         # tf frames: plain at the root, "<ns>/base_link" etc. under a namespace (~tf_prefix overrides).
         self.tf_prefix = get_param("~tf_prefix", tf_prefix_from_namespace(rospy.get_namespace()), str)
         self.frames = {name: prefixed_frame(self.tf_prefix, name)
