@@ -9,7 +9,7 @@
   <arg name="cmd_timeout" default="0.5"/>        <!-- s without /cmd_vel before the motors stop -->
   <arg name="config" default="$(find jetbot_control_node)/config/jetbot_controller.yaml"/>
   <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
-  <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" output="screen">
+  <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <param name="driver" value="$(arg driver)"/>
     <param name="port" value="$(arg port)"/>

@@ -13,17 +13,20 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA, Float32, String
 
+from morbot_common.cmd_vel import CmdVelPublisher
 from morbot_common.ros_params import get_param
+from morbot_common.tunable import TunableParams
+from workshop.cfg import AutonomousFollowerConfig
 from workshop.follow_me import csv_log, protocol
 from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
+from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.lidar import LidarSectors
-from workshop.follow_me.log_throttle import LogThrottle
-from workshop.follow_me.mqtt_link import MqttLink
+from morbot_common.log_throttle import LogThrottle
+from workshop.follow_me.mqtt_link import MqttLink, is_trouble
 
 # Every FollowerParams field is a private ROS parameter of the same name (config/autonomous_follower.yaml).
 _FOLLOWER_PARAMS = tuple(vars(FollowerParams()))
@@ -54,8 +57,10 @@ class AutonomousFollowerNode(object):
         self.battery_period_s = get_param("~battery_period_s", 5.0, float, 0.5)
         self.low_battery_v = get_param("~low_battery_v", 10.5, float, 0.0)
         self.led_scale = get_param("~led_scale", 1.0, float, 0.0, 255.0)
-        self.throttle = LogThrottle(get_param("~log_throttle_s", 2.0, float, 0.0))
+        self.throttle = LogThrottle(period_s=get_param("~log_throttle_s", 2.0, float, 0.0))
         self.lock = threading.RLock()
+        # Live tuning (cfg/AutonomousFollower.cfg): dynparam, /tune, ~save_params, ~reset_params.
+        self.tunables = TunableParams(AutonomousFollowerConfig, self._apply_tunables)
         self.voltage_v = None
         self.voltage_time_s = None
         self.odom = None
@@ -74,41 +79,79 @@ class AutonomousFollowerNode(object):
             rospy.logerr("cannot write the CSV logs in %s (%s): running without them", log_dir, exc)
             self.cmd_log, self.control_log = csv_log.NullLog(), csv_log.NullLog()
 
-        self.cmd_pub = rospy.Publisher(get_param("~cmd_vel_topic", "cmd_vel", str), Twist, queue_size=1)
+        self.cmd_pub = CmdVelPublisher(get_param("~cmd_vel_topic", "cmd_vel", str))
         self.led_pub = rospy.Publisher(get_param("~led_topic", "led", str), ColorRGBA, queue_size=1, latch=True)
         # State for teachers and tests: published on change and once a second (latched).
         self.status_pub = rospy.Publisher("~status", String, queue_size=2, latch=True)
         self._last_status_key = None
         self._last_status_time_s = 0.0
-        self.battery_throttle = LogThrottle(60.0)
+        self.battery_throttle = LogThrottle(period_s=60.0)
         rospy.Subscriber(get_param("~scan_topic", "scan", str), LaserScan, self._on_scan, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~voltage_topic", "voltage", str), Float32, self._on_voltage, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(get_param("~odom_topic", "odom", str), Odometry, self._on_odom, queue_size=1, tcp_nodelay=True)
 
-        self.mqtt = MqttLink.from_params(
-            get_param, get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str),
-            on_message=self._on_mqtt, on_status=self._on_mqtt_status)
+        self.intake = CommandIntake.from_params(get_param)
+        client_id = get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str)
+        self.mqtt = MqttLink.from_params(get_param, client_id, on_message=self._on_mqtt,
+                                         on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
+        # The e-stop path: its own connection, so a flood on robot/control cannot starve it.
+        self.estop_link = MqttLink.from_params(
+            get_param, client_id + "_estop", on_message=self._on_estop,
+            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead,
+            topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
+            qos_param="~mqtt_estop_qos")
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
+        self.estop_link.start()
         self._publish(self.core.step(time.monotonic()))
         self.control_timer = rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self._on_control)
         self.battery_timer = rospy.Timer(rospy.Duration(self.battery_period_s), self._on_battery)
-        rospy.loginfo("autonomous_follower ready: MQTT %s:%d topic %s, waiting for activate",
-                      self.mqtt.host, self.mqtt.port, self.mqtt.topic)
+        rospy.loginfo("autonomous_follower ready: MQTT %s:%d topics %s and %s (e-stop), waiting for activate",
+                      self.mqtt.host, self.mqtt.port, self.mqtt.topic, self.estop_link.topic)
+
+    def _apply_tunables(self, values):
+        with self.lock:
+            for name, value in values.items():
+                for part in (self.params, self.core, self.sectors):
+                    if hasattr(part, name):
+                        setattr(part, name, value)
 
     # -- logging helpers ------------------------------------------------------------------
     def _log(self, level, key, text):
-        line = self.throttle(key, text)
+        line = self.throttle.text(key, text)
         if line is not None:
             level(line)
 
     # -- inputs --------------------------------------------------------------------------
     def _on_mqtt_status(self, text):
-        rospy.logwarn(text) if "lost" in text or "refused" in text else rospy.loginfo(text)
+        (rospy.logwarn if is_trouble(text) else rospy.loginfo)(text)
+
+    def _on_mqtt_dead(self, reason):
+        """A link's supervisor found its client dead or silent: stop the robot now."""
+        now = time.monotonic()
+        with self.lock:
+            _, why = self.core.on_link_lost(reason)
+            out = self.core.step(now)
+        self._publish(out)
+        rospy.logwarn(why)
+
+    def _on_estop(self, payload):
+        """Any message on the e-stop topic is an emergency stop."""
+        now = time.monotonic()
+        with self.lock:
+            self.core.on_command(protocol.Command(protocol.EMERGENCY_STOP), now)
+            out = self.core.step(now)
+        self._publish(out)
+        self.cmd_log.write(t_s=now, command=protocol.EMERGENCY_STOP, angle_deg=None, accepted=True,
+                           note="on %s" % self.estop_link.topic)
+        self._log(rospy.logwarn, "estop topic", "EMERGENCY STOP on %s: stopped, latched until activate"
+                  % self.estop_link.topic)
 
     def _on_mqtt(self, payload):
         now = time.monotonic()
-        cmd = protocol.decode(payload)
+        cmd = self.intake.admit(payload, now)
+        if cmd is None:
+            return  # rate-limited: counted, reported by the control timer
         if isinstance(cmd, protocol.ProtocolError):
             kind = cmd.reason.split(":")[0].split(" ")[0:2]
             self._log(rospy.logwarn, "bad:" + " ".join(kind), "ignored MQTT message: " + cmd.reason)
@@ -155,6 +198,9 @@ class AutonomousFollowerNode(object):
             scan = self.core.scan if self.core.scan_fresh(now) else None
         self._publish(out)
         self._publish_status(out, scan, now)
+        dropped = self.intake.report(now)
+        if dropped:
+            rospy.logwarn(dropped)
         if "watchdog" in out.reason:
             rospy.logwarn(out.reason)
         elif out.reason.startswith(("obstacle", "no LiDAR")):
@@ -170,13 +216,18 @@ class AutonomousFollowerNode(object):
             reason=out.reason)
 
     def _publish_status(self, out, scan, now):
-        key = (out.state, self.mqtt.connected, out.led)
+        connected = self.mqtt.connected and self.estop_link.connected
+        key = (out.state, connected, out.led)
         if key == self._last_status_key and now - self._last_status_time_s < 1.0:
             return
         self._last_status_key, self._last_status_time_s = key, now
         d_front = scan.d_front_m if scan else None
         self.status_pub.publish(String(data=json.dumps({
-            "state": out.state, "mqtt_connected": self.mqtt.connected, "led": list(out.led),
+            "state": out.state, "mqtt_connected": connected, "led": list(out.led),
+            "mqtt_control_connected": self.mqtt.connected,
+            "mqtt_estop_connected": self.estop_link.connected,
+            "mqtt_restarts": self.mqtt.restarts + self.estop_link.restarts,
+            "mqtt_intake": self.intake.counts(),
             "vx_mps": out.vx_mps, "vy_mps": out.vy_mps, "wz_rad_s": out.wz_rad_s,
             "d_front_m": d_front if d_front is not None and math.isfinite(d_front) else None,
             "voltage_v": self.voltage_v, "reason": out.reason})))
@@ -184,7 +235,7 @@ class AutonomousFollowerNode(object):
     def _on_battery(self, _event):
         now = time.monotonic()
         if self.voltage_v is None or now - self.voltage_time_s > 2 * self.battery_period_s:
-            line = self.battery_throttle("battery", "no battery voltage on /voltage (is the driver running?)")
+            line = self.battery_throttle.text("battery", "no battery voltage on /voltage (is the driver running?)")
             if line:
                 rospy.logwarn(line)
         elif self.voltage_v < self.low_battery_v:
@@ -194,9 +245,7 @@ class AutonomousFollowerNode(object):
 
     # -- outputs -------------------------------------------------------------------------
     def _publish(self, out):
-        twist = Twist()
-        twist.linear.x, twist.linear.y, twist.angular.z = out.vx_mps, out.vy_mps, out.wz_rad_s
-        self.cmd_pub.publish(twist)
+        self.cmd_pub.publish_twist(out.vx_mps, out.vy_mps, out.wz_rad_s)
         self._last_output = out
         now = time.monotonic()
         if out.led != self._last_led or now - self._last_led_time_s > 2.0:
@@ -214,12 +263,13 @@ class AutonomousFollowerNode(object):
         for timer in (getattr(self, "control_timer", None), getattr(self, "battery_timer", None)):
             if timer is not None:
                 timer.shutdown()
+        self.cmd_pub.stop_at_shutdown()
         try:
-            self.cmd_pub.publish(Twist())
             self._set_led(LED_OFF)
         except rospy.ROSException:
             pass
         self.mqtt.stop()
+        self.estop_link.stop()
         self.cmd_log.close()
         self.control_log.close()
 
