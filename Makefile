@@ -2,19 +2,34 @@
 #   make demo   run the main scenario (Follow the Leader) in the simulator
 #   make test   run every test: pytest suites under tests/ and every package's rostests
 # Extra arguments for the test runner: make test ARGS="-k line_follow"
+# On a robot (Debian 12 / Raspberry Pi OS bookworm): make setup PROFILE=robot installs only what
+# the robot needs (docs/install_jetbot.md); make test PROFILE=robot runs the robot profile's tests.
 .PHONY: setup demo test bench clean
 
+PROFILE ?= pc
+ifeq ($(PROFILE),robot)
+SETUP_ARGS := --robot
+else ifneq ($(PROFILE),pc)
+$(error PROFILE must be pc (the default) or robot)
+endif
+
 setup:
-	@tools/setup.sh
+	@tools/setup.sh $(SETUP_ARGS)
 
 demo: setup
 	@tools/demo.sh $(ARGS)
 
+ifeq ($(PROFILE),robot)
+test:
+	@tools/setup.sh --robot --with-tests
+	@tools/run_tests.sh --robot $(ARGS)
+else
 test: setup
 	@tools/run_tests.sh $(ARGS)
+endif
 
 bench: setup
 	@tools/run_benchmarks.sh $(ARGS)
 
 clean:
-	rm -rf build devel .stamps artifacts .ros_home
+	rm -rf build devel build-robot devel-robot .stamps artifacts .ros_home

@@ -1,14 +1,54 @@
 #!/usr/bin/env bash
-# One idempotent setup path for the whole workspace:
+# One idempotent setup path for the whole workspace, in two profiles.
+#
+# PC / simulator profile (the default; `make setup`):
 #   1. Debian packages listed in tools/apt-packages.txt (only the missing ones),
 #   2. a virtualenv .venv made from /usr/bin/python3 --system-site-packages,
 #   3. the pinned Python requirements (re-installed only when requirements.txt changes),
-#   4. catkin_make with the virtualenv's interpreter.
+#   4. catkin_make with the virtualenv's interpreter into build/ and devel/.
+#
+# Robot profile (`tools/setup.sh --robot`, `make setup PROFILE=robot`): only what a robot needs.
+#   1. tools/apt-packages.txt minus tools/apt-packages-pc-only.txt, plus
+#      tools/apt-packages-robot.txt (Debian's OpenCV with GStreamer, numpy, serial, smbus, ...),
+#   2. a virtualenv .venv-robot (same recipe), 3. requirements-robot.txt (onnxruntime, paho-mqtt),
+#   4. catkin_make into build-robot/ and devel-robot/, so the PC build is left alone.
+#   --with-tests also installs what the robot profile's tests need (tools/apt-packages-robot-tests.txt).
 # Safe to re-run; when nothing changed it takes a few seconds.
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 log() { printf '[setup] %s\n' "$*"; }
+
+PROFILE=pc
+WITH_TESTS=0
+for arg in "$@"; do
+  case "$arg" in
+    --robot) PROFILE=robot ;;
+    --pc) PROFILE=pc ;;
+    --with-tests) WITH_TESTS=1 ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) log "unknown option $arg (use --robot, --with-tests)"; exit 2 ;;
+  esac
+done
+if [[ "$PROFILE" == robot ]]; then
+  VENV="$ROOT/.venv-robot"; REQUIREMENTS=requirements-robot.txt
+  BUILD_DIR=build-robot; DEVEL_DIR=devel-robot; STAMP=robot-
+else
+  VENV="$ROOT/.venv"; REQUIREMENTS=requirements.txt
+  BUILD_DIR=build; DEVEL_DIR=devel; STAMP=""
+fi
+
+# The Debian packages of a profile, one per line.
+apt_packages() {
+  if [[ "$PROFILE" == robot ]]; then
+    grep -vxF -f <(grep -v '^#' tools/apt-packages-pc-only.txt) tools/apt-packages.txt || true
+    cat tools/apt-packages-robot.txt
+    ((WITH_TESTS)) && cat tools/apt-packages-robot-tests.txt
+  else
+    cat tools/apt-packages.txt
+  fi
+  return 0
+}
 # One setup at a time per checkout: parallel catkin_make runs would corrupt build/.
 mkdir -p "$ROOT/.stamps"
 exec 9>"$ROOT/.stamps/setup.lock"
@@ -21,7 +61,7 @@ while read -r pkg; do
   if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$pkg")
   fi
-done < tools/apt-packages.txt
+done < <(apt_packages)
 if ((${#missing[@]})); then
   log "installing Debian packages: ${missing[*]}"
   SUDO=""
@@ -31,7 +71,6 @@ if ((${#missing[@]})); then
 fi
 
 # --- 2. virtualenv ----------------------------------------------------------------------------
-VENV="$ROOT/.venv"
 if [[ ! -x "$VENV/bin/python3" ]]; then
   log "creating virtualenv $VENV"
   /usr/bin/python3 -m venv --system-site-packages "$VENV"
@@ -39,23 +78,32 @@ fi
 
 # --- 3. Python requirements -----------------------------------------------------------------
 mkdir -p "$ROOT/.stamps"
-req_sum=$(sha256sum requirements.txt | cut -d' ' -f1)
-if [[ "$(cat .stamps/requirements.sha256 2>/dev/null)" != "$req_sum" ]]; then
-  log "installing Python requirements"
-  "$VENV/bin/python3" -m pip install -q --disable-pip-version-check -r requirements.txt
-  echo "$req_sum" > .stamps/requirements.sha256
+req_sum=$(sha256sum "$REQUIREMENTS" | cut -d' ' -f1)
+if [[ "$(cat ".stamps/${STAMP}requirements.sha256" 2>/dev/null)" != "$req_sum" ]]; then
+  log "installing Python requirements ($REQUIREMENTS)"
+  "$VENV/bin/python3" -m pip install -q --disable-pip-version-check -r "$REQUIREMENTS"
+  echo "$req_sum" > ".stamps/${STAMP}requirements.sha256"
+fi
+if [[ "$PROFILE" == robot ]]; then
+  # Debian's OpenCV (with GStreamer) must be the one imported: refuse a pip OpenCV in the venv.
+  if "$VENV/bin/python3" -m pip list --disable-pip-version-check 2>/dev/null | grep -iE '^opencv(-contrib)?-python'; then
+    log "a pip OpenCV is installed in $VENV and would shadow Debian's python3-opencv: remove $VENV and re-run"
+    exit 1
+  fi
 fi
 
 # --- 4. catkin workspace --------------------------------------------------------------------
 # The interpreter choice sticks in the CMake cache; rebuild from scratch if it differs.
-if [[ -f build/CMakeCache.txt ]] && ! grep -q "PYTHON_EXECUTABLE:FILEPATH=$VENV/bin/python3\$" build/CMakeCache.txt; then
-  log "build/ was configured with another Python: rebuilding"
-  rm -rf build devel
+if [[ -f "$BUILD_DIR/CMakeCache.txt" ]] && ! grep -q "PYTHON_EXECUTABLE:FILEPATH=$VENV/bin/python3\$" "$BUILD_DIR/CMakeCache.txt"; then
+  log "$BUILD_DIR/ was configured with another Python: rebuilding"
+  rm -rf "$BUILD_DIR" "$DEVEL_DIR"
 fi
-log "catkin_make"
-if ! catkin_make -DPYTHON_EXECUTABLE="$VENV/bin/python3" -DCATKIN_ENABLE_TESTING=ON > .stamps/catkin_make.log 2>&1; then
-  tail -n 60 .stamps/catkin_make.log
-  log "catkin_make failed (full log: .stamps/catkin_make.log)"
+log "catkin_make ($BUILD_DIR/, $DEVEL_DIR/)"
+build_args=()
+[[ "$PROFILE" == robot ]] && build_args=(--build "$BUILD_DIR" -DCATKIN_DEVEL_PREFIX="$ROOT/$DEVEL_DIR")
+if ! catkin_make "${build_args[@]}" -DPYTHON_EXECUTABLE="$VENV/bin/python3" -DCATKIN_ENABLE_TESTING=ON > ".stamps/${STAMP}catkin_make.log" 2>&1; then
+  tail -n 60 ".stamps/${STAMP}catkin_make.log"
+  log "catkin_make failed (full log: .stamps/${STAMP}catkin_make.log)"
   exit 1
 fi
-log "ready"
+log "ready ($PROFILE profile: source tools/env.sh${STAMP:+ robot})"
