@@ -6,9 +6,11 @@ import cv2
 import numpy as np
 import pytest
 
-from camera_publish.sources import (Backoff, CaptureLoop, ImageFileSource, OpenCvSource,
-                                    SourceError, apply_flip, jetbot_pipeline, make_source,
-                                    shape_frame, to_bgr)
+from camera_publish.sources import (JETBOT_LIBRARY_DEFAULTS, Backoff, CaptureLoop,
+                                    ImageFileSource, OpenCvSource, SourceError, apply_flip,
+                                    jetbot_pipeline, jetson_host_camera_pipeline, make_source,
+                                    mjpeg_tcp_server_pipeline, shape_frame,
+                                    tcp_mjpeg_client_pipeline, to_bgr)
 from morbot_common.testing import quadrant_pattern
 
 
@@ -35,6 +37,55 @@ def test_jetbot_pipeline_asks_the_csi_camera_for_the_requested_size_rate_and_fli
                             capture_width=3264, capture_height=2464)
     assert "sensor-id=1" in other and "width=(int)3264, height=(int)2464" in other
     assert "framerate=(fraction)21/1" in other and "width=(int)320, height=(int)240" in other
+
+
+def test_jetbot_pipeline_with_the_jetbot_librarys_camera_settings():
+    # jetbot.Camera(width=224, height=224, fps=21, capture_width=816, capture_height=616).
+    pipe = jetbot_pipeline(**JETBOT_LIBRARY_DEFAULTS)
+    assert ("video/x-raw(memory:NVMM), width=(int)816, height=(int)616, format=(string)NV12, "
+            "framerate=(fraction)21/1 ! nvvidconv flip-method=0 ! "
+            "video/x-raw, width=(int)224, height=(int)224, format=(string)BGRx") in pipe
+    for flip in range(8):
+        assert pipe.replace("flip-method=0", "flip-method=%d" % flip) == jetbot_pipeline(
+            **dict(JETBOT_LIBRARY_DEFAULTS, flip=flip))
+
+
+def test_jetson_container_camera_pipelines_host_and_container_side():
+    host = jetson_host_camera_pipeline(port=5001, width=320, height=240, fps=30, flip=2)
+    # The CSI part is jetbot_pipeline's, with nvvidconv converting straight to the encoder's I420.
+    assert host.startswith(jetbot_pipeline(320, 240, 30, 2).split(" ! videoconvert")[0]
+                           .replace("BGRx", "I420"))
+    assert "! jpegenc quality=85 ! multipartmux boundary=frame ! " in host
+    assert host.endswith("tcpserversink host=127.0.0.1 port=5001 sync=false")
+    client = tcp_mjpeg_client_pipeline(5001)
+    assert client.startswith("tcpclientsrc host=127.0.0.1 port=5001 ! multipartdemux ! jpegdec")
+    assert client.endswith("format=(string)BGR ! appsink drop=true max-buffers=1 sync=false")
+    assert mjpeg_tcp_server_pipeline("videotestsrc", 9, quality=50).startswith(
+        "videotestsrc ! videoconvert ! video/x-raw, format=(string)I420 ! jpegenc quality=50 ! ")
+    for bad in (dict(port=0), dict(port=70000)):
+        with pytest.raises(ValueError):
+            tcp_mjpeg_client_pipeline(**bad)
+        with pytest.raises(ValueError):
+            jetson_host_camera_pipeline(**bad)
+    with pytest.raises(ValueError):
+        mjpeg_tcp_server_pipeline("videotestsrc", 5000, quality=0)
+
+
+def test_the_jetson_scripts_and_launch_file_use_the_same_pipelines():
+    import os
+    import re
+    import subprocess
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, WIDTH="320", HEIGHT="240", FPS="21", FLIP="6", PORT="5002")
+    printed = subprocess.run([os.path.join(root, "tools", "jetson", "host_camera.sh"), "--print"],
+                             env=env, stdout=subprocess.PIPE, universal_newlines=True,
+                             check=True).stdout.strip()
+    assert printed == jetson_host_camera_pipeline(port=5002, width=320, height=240, fps=21, flip=6)
+    with open(os.path.join(root, "src", "camera_publish", "launch", "container_camera.launch")) as f:
+        launch = f.read()
+    value = re.search(r'name="pipeline" value="([^"]*)"', launch).group(1)
+    assert value.replace("$(arg port)", "5000") == tcp_mjpeg_client_pipeline(5000)
 
 
 @pytest.mark.parametrize("kwargs", [dict(flip=8), dict(flip=-1), dict(width=0), dict(fps=0)])

@@ -47,6 +47,48 @@ def jetbot_pipeline(width=640, height=480, fps=30, flip=0, sensor_id=0,
                int(flip), int(width), int(height)))
 
 
+# The original jetbot library's camera (jetbot.Camera / OpenCvGstCamera) offers width, height
+# (224 x 224), fps (21), capture_width x capture_height (816 x 616 in its later releases, the
+# IMX219's full 3280 x 2464 in early ones) and no flip; jetbot_pipeline() takes the same five
+# plus flip (nvvidconv flip-method) and sensor_id. Its defaults with our names:
+JETBOT_LIBRARY_DEFAULTS = dict(width=224, height=224, fps=21, capture_width=816,
+                               capture_height=616, flip=0)
+
+
+def mjpeg_tcp_server_pipeline(source, port, host="127.0.0.1", quality=85):
+    """gst-launch-1.0 pipeline that serves `source` (elements ending in raw video) as MJPEG on TCP.
+
+    On a Jetson running the workspace in a container, the host runs this with the CSI camera
+    as source (see jetson_host_camera_pipeline) and the container reads it with
+    tcp_mjpeg_client_pipeline(). quality: JPEG quality 1..100.
+    """
+    if not 0 < int(port) < 65536:
+        raise ValueError("port must be 1..65535, got %r" % (port,))
+    if not 1 <= int(quality) <= 100:
+        raise ValueError("quality must be 1..100, got %r" % (quality,))
+    return ("%s ! videoconvert ! video/x-raw, format=(string)I420 ! jpegenc quality=%d ! "
+            "multipartmux boundary=frame ! tcpserversink host=%s port=%d sync=false"
+            % (source, int(quality), host, int(port)))
+
+
+def jetson_host_camera_pipeline(port=5000, width=640, height=480, fps=30, flip=0, sensor_id=0,
+                                capture_width=1640, capture_height=1232, host="127.0.0.1"):
+    """The Jetson host's side of the container camera: CSI camera -> MJPEG on TCP host:port."""
+    csi = jetbot_pipeline(width, height, fps, flip, sensor_id, capture_width, capture_height)
+    # Up to nvvidconv, which then converts straight to the encoder's I420 (no CPU conversion).
+    csi = csi.split(" ! videoconvert ! ")[0].replace("format=(string)BGRx", "format=(string)I420")
+    return mjpeg_tcp_server_pipeline(csi, port, host)
+
+
+def tcp_mjpeg_client_pipeline(port=5000, host="127.0.0.1"):
+    """OpenCV (cv2.CAP_GSTREAMER) pipeline reading an MJPEG-over-TCP stream as BGR frames."""
+    if not 0 < int(port) < 65536:
+        raise ValueError("port must be 1..65535, got %r" % (port,))
+    return ("tcpclientsrc host=%s port=%d ! multipartdemux ! jpegdec ! videoconvert ! "
+            "video/x-raw, format=(string)BGR ! appsink drop=true max-buffers=1 sync=false"
+            % (host, int(port)))
+
+
 def apply_flip(frame, flip):
     """Applies an nvvidconv flip-method code (0..7) to an (h, w[, c]) array; returns a view or copy."""
     flip = int(flip)
