@@ -11,6 +11,8 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>web_video_server</test_depend>
   <test_depend>python3-psutil</test_depend>

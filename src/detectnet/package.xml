@@ -12,7 +12,13 @@
   <depend>sensor_msgs</depend>
   <depend>vision_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>sim_bot</test_depend>
   <test_depend>std_srvs</test_depend>
+  <test_depend>python3-matplotlib</test_depend>
+  <test_depend>python3-skimage</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
 </package>

@@ -12,5 +12,10 @@
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>python3-serial</exec_depend>
+  <exec_depend>python3-smbus</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
 </package>

@@ -15,7 +15,10 @@
   <depend>geometry_msgs</depend>
   <depend>vision_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>sim_bot</test_depend>
   <test_depend>std_srvs</test_depend>
+  <test_depend>python3-skimage</test_depend>
 </package>

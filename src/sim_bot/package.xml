@@ -22,6 +22,6 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-skimage</exec_depend>      <!-- photos and textures (skimage.data) -->
   <exec_depend>python3-matplotlib</exec_depend>   <!-- Grace Hopper photo, trajectory plot -->
-  <exec_depend>python3-psutil</exec_depend>       <!-- benchmark only -->
+  <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

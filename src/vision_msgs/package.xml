@@ -17,4 +17,5 @@
   <depend>sensor_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
 </package>

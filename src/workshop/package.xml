@@ -23,6 +23,15 @@
   <exec_depend>jetbot_control_node</exec_depend>
   <exec_depend>camera_publish</exec_depend>
   <exec_depend>web_video_server</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>rplidar_ros</exec_depend>  <!-- follow_me.launch on the robot; not in Debian: build it in src/ -->
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>
+  <test_depend>roslib</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>python3-rospkg</test_depend>
+  <test_depend>python3-psutil</test_depend>
+  <test_depend>python3-matplotlib</test_depend>
 </package>
