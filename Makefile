@@ -2,6 +2,9 @@
 #   make demo   run the main scenario (Follow the Leader) in the simulator
 #   make test   run every test: pytest suites under tests/ and every package's rostests
 # Extra arguments for the test runner: make test ARGS="-k line_follow"
+# make test (no ARGS) also runs the robot profile's tests (Debian's OpenCV and GStreamer camera,
+# robot virtualenv, rosdep keys; about 1.5 min more) in their own .venv-robot and build-robot/;
+# ROBOT_TESTS=0 skips them.
 # On a robot (Debian 12 / Raspberry Pi OS bookworm): make setup PROFILE=robot installs only what
 # the robot needs (docs/install_jetbot.md); make test PROFILE=robot runs the robot profile's tests.
 .PHONY: setup demo test bench clean
@@ -24,8 +27,14 @@ test:
 	@tools/setup.sh --robot --with-tests
 	@tools/run_tests.sh --robot $(ARGS)
 else
+ROBOT_TESTS ?= 1
 test: setup
-	@tools/run_tests.sh $(ARGS)
+	@pc=ok; robot=skipped; tools/run_tests.sh $(ARGS) || pc=FAILED; \
+	if [ -z "$(strip $(ARGS))" ] && [ "$(ROBOT_TESTS)" != 0 ]; then \
+	  robot=ok; { tools/setup.sh --robot --with-tests && tools/run_tests.sh --robot; } || robot=FAILED; \
+	fi; \
+	echo "make test: PC profile $$pc, robot profile $$robot (logs: artifacts/test_results*/)"; \
+	[ $$pc = ok ] && [ $$robot != FAILED ]
 endif
 
 bench: setup

@@ -28,7 +28,8 @@ import time
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ARTIFACTS = os.path.join(ROOT, "artifacts", "test_results")
+# MORBOT_TEST_RESULTS: another folder for a second suite (tools/run_tests.sh --robot).
+ARTIFACTS = os.environ.get("MORBOT_TEST_RESULTS") or os.path.join(ROOT, "artifacts", "test_results")
 
 _SUMMARY_RE = {
     "tests": re.compile(r"^\s*\*\s*TESTS:\s*(\d+)", re.M),

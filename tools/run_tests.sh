@@ -10,6 +10,8 @@ if [[ "${1:-}" == --robot ]]; then
   # shellcheck disable=SC1091
   source "$ROOT/tools/env.sh" robot
   export MORBOT_PROFILE=robot
+  # Its own results folder, so that it never overwrites the PC suite's pytest.xml and logs.
+  export MORBOT_TEST_RESULTS="$ROOT/artifacts/test_results-robot"
   rostests=()
   for f in "$ROOT"/src/*/test/robot/*.test; do rostests+=(--rostest "$f"); done
   exec python3 "$ROOT/tests/run_all.py" --pytest-dir "$ROOT/tests/robot" "${rostests[@]}" "$@"
