@@ -73,7 +73,6 @@ def test_jetson_container_camera_pipelines_host_and_container_side():
 
 def test_the_jetson_scripts_and_launch_file_use_the_same_pipelines():
     import os
-    import re
     import subprocess
 
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -82,10 +81,15 @@ def test_the_jetson_scripts_and_launch_file_use_the_same_pipelines():
                              env=env, stdout=subprocess.PIPE, universal_newlines=True,
                              check=True).stdout.strip()
     assert printed == jetson_host_camera_pipeline(port=5002, width=320, height=240, fps=21, flip=6)
-    with open(os.path.join(root, "src", "camera_publish", "launch", "container_camera.launch")) as f:
-        launch = f.read()
-    value = re.search(r'name="pipeline" value="([^"]*)"', launch).group(1)
-    assert value.replace("$(arg port)", "5000") == tcp_mjpeg_client_pipeline(5000)
+    source, _ = make_source("mjpeg_tcp", url="tcp://127.0.0.1:5002")
+    assert source.target == tcp_mjpeg_client_pipeline(5002)
+    # With no url (the scenario launch files: camera_type:=mjpeg_tcp), the host script's port.
+    assert make_source("mjpeg_tcp")[0].target == tcp_mjpeg_client_pipeline(5000)
+    assert make_source("mjpeg_tcp", url="192.168.1.5:6000")[0].target == \
+        tcp_mjpeg_client_pipeline(6000, "192.168.1.5")
+    for bad in ("tcp://host:port", "tcp://127.0.0.1:0"):
+        with pytest.raises(ValueError):
+            make_source("mjpeg_tcp", url=bad)
 
 
 @pytest.mark.parametrize("kwargs", [dict(flip=8), dict(flip=-1), dict(width=0), dict(fps=0)])

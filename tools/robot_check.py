@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """One command per part of a robot: is it there and does it work? (docs/install_*.md)
 
-    tools/robot_check.py camera  [--camera-type jetbot|webcam|gstreamer] [--device 0] [--pipeline P]
+    tools/robot_check.py camera  [--camera-type jetbot|webcam|gstreamer|mjpeg_tcp] [--device 0]
+                                 [--pipeline P] [--url tcp://127.0.0.1:5000]
     tools/robot_check.py motors  --driver jetbot|rosmaster [--port /dev/ttyUSB0]
     tools/robot_check.py battery [--port /dev/ttyUSB0]            # ROSMASTER expansion board
     tools/robot_check.py lidar   [--port /dev/rplidar]            # RPLIDAR through rplidar_ros
@@ -148,6 +149,8 @@ def check_camera(args, ros):
         params["device"] = args.device
     if args.camera_type == "gstreamer":
         params["pipeline"] = args.pipeline
+    if args.camera_type == "mjpeg_tcp":
+        params["url"] = args.url
     images = Collector(NS + "/camera/image_raw", Image)
     proc = ros.start("camera_publish", "camera_publisher.py", "camera_publisher", params)
     if not images.wait_for(1, args.timeout_s):
@@ -159,6 +162,7 @@ def check_camera(args, ros):
                       "`gst-launch-1.0 nvarguscamerasrc num-buffers=30 ! fakesink` run?",
             "webcam": "is it plugged in? `v4l2-ctl --list-devices` lists the devices",
             "gstreamer": "try the pipeline with gst-launch-1.0 (appsink -> fakesink)",
+            "mjpeg_tcp": "is tools/jetson/host_camera.sh running on the Jetson host?",
         }
         return False, "no image in %.0f s: %s" % (args.timeout_s, why[:200]), (
             hints.get(args.camera_type, "see the node log") +
@@ -316,6 +320,7 @@ def main(argv=None):
     ap.add_argument("--camera-type", default="jetbot", help="camera: jetbot | webcam | gstreamer")
     ap.add_argument("--device", default="0", help="camera (webcam): V4L2 index or path")
     ap.add_argument("--pipeline", default="", help="camera (gstreamer): pipeline ending in appsink")
+    ap.add_argument("--url", default="", help="camera (mjpeg_tcp): tcp://host:port (default port 5000)")
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--width", type=int, default=640)
     ap.add_argument("--height", type=int, default=480)

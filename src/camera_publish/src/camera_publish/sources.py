@@ -17,7 +17,8 @@ import time
 
 import numpy as np
 
-CAMERA_TYPES = ("jetbot", "webcam", "file", "gstreamer", "url")
+CAMERA_TYPES = ("jetbot", "webcam", "file", "gstreamer", "url", "mjpeg_tcp")
+MJPEG_TCP_DEFAULT_PORT = 5000
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm")
 
 
@@ -87,6 +88,27 @@ def tcp_mjpeg_client_pipeline(port=5000, host="127.0.0.1"):
     return ("tcpclientsrc host=%s port=%d ! multipartdemux ! jpegdec ! videoconvert ! "
             "video/x-raw, format=(string)BGR ! appsink drop=true max-buffers=1 sync=false"
             % (host, int(port)))
+
+
+def parse_tcp_url(url, default_port=MJPEG_TCP_DEFAULT_PORT):
+    """'' -> ('127.0.0.1', 5000); 'tcp://host:port', 'host:port' or 'port' -> (host, port)."""
+    text = str(url or "").strip()
+    if text.startswith("tcp://"):
+        text = text[len("tcp://"):]
+    host, port = "127.0.0.1", default_port
+    if text:
+        if ":" in text:
+            host, _, port_text = text.rpartition(":")
+        elif text.isdigit():
+            port_text = text
+        else:
+            host, port_text = text, str(default_port)
+        if not port_text.isdigit():
+            raise ValueError("mjpeg_tcp url must look like tcp://host:port, got %r" % (url,))
+        port = int(port_text)
+    if not 0 < port < 65536:
+        raise ValueError("port must be 1..65535, got %r" % (port,))
+    return host or "127.0.0.1", port
 
 
 def apply_flip(frame, flip):
@@ -317,6 +339,11 @@ def make_source(camera_type, width=640, height=480, fps=30.0, flip=0, device="0"
             raise ValueError("camera_type gstreamer needs the parameter pipeline (ending in appsink)")
         return OpenCvSource(str(pipeline), "GStreamer pipeline '%s'" % pipeline,
                             api=cv2.CAP_GSTREAMER), flip
+    if kind in ("mjpeg_tcp", "container"):
+        # The Jetson container's camera: the host serves it (tools/jetson/host_camera.sh).
+        host, port = parse_tcp_url(url)
+        return OpenCvSource(tcp_mjpeg_client_pipeline(port, host),
+                            "MJPEG stream tcp://%s:%d" % (host, port), api=cv2.CAP_GSTREAMER), flip
     if kind in ("url", "rtsp", "http", "stream"):
         if not url:
             raise ValueError("camera_type url needs the parameter url (rtsp://, http://...)")

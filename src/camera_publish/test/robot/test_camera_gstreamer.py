@@ -5,8 +5,9 @@
   30 Hz (+-10 %, by capture stamps and by receipt), bgr8 640x480, stamps that increase and lag
   receipt by less than 0.5 s, the bars in the right places, and /image_size;
 - the Jetson container's camera path: gst-launch-1.0 serves the same test source as MJPEG over
-  TCP (the host's side, mjpeg_tcp_server_pipeline) and a second camera_publisher reads it with
-  tcp_mjpeg_client_pipeline() and resizes it to 320x240, again at 30 Hz with the bars in place.
+  TCP (the host's side, mjpeg_tcp_server_pipeline) and a second camera_publisher reads it
+  (camera_type mjpeg_tcp, url tcp://127.0.0.1:<port>) and resizes it to 320x240, again at 30 Hz
+  with the bars in place.
 """
 import os
 import socket
@@ -22,7 +23,7 @@ import rostest
 from sensor_msgs.msg import Image
 from std_msgs.msg import Int32MultiArray
 
-from camera_publish.sources import mjpeg_tcp_server_pipeline, tcp_mjpeg_client_pipeline
+from camera_publish.sources import mjpeg_tcp_server_pipeline
 from morbot_common.image_codec import image_to_bgr
 from morbot_common.testing import artifacts_dir, terminate_group
 
@@ -125,7 +126,7 @@ class TestCameraGstreamer(unittest.TestCase):
         server = subprocess.Popen(["gst-launch-1.0", "-q"] + mjpeg_tcp_server_pipeline(TEST_SOURCE, port).split(),
                                   stdout=server_log, stderr=subprocess.STDOUT, start_new_session=True)
         ns = "/container/container_camera/"
-        for name, value in (("camera_type", "gstreamer"), ("pipeline", tcp_mjpeg_client_pipeline(port)),
+        for name, value in (("camera_type", "mjpeg_tcp"), ("url", "tcp://127.0.0.1:%d" % port),
                             ("fps", 30.0), ("width", 320), ("height", 240),
                             ("retry_initial_s", 0.2), ("retry_max_s", 1.0)):
             rospy.set_param(ns + name, value)
