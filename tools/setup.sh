@@ -38,6 +38,27 @@ else
   BUILD_DIR=build; DEVEL_DIR=devel; STAMP=""
 fi
 
+# The robot profile installs Debian 12's own ROS packages: say what to do elsewhere.
+OS_RELEASE=${MORBOT_OS_RELEASE:-/etc/os-release}   # another file: for the tests of this check
+if [[ "$PROFILE" == robot && -r "$OS_RELEASE" ]]; then
+  # shellcheck disable=SC1090
+  os_id=$(. "$OS_RELEASE"; echo "${ID:-}"); os_version=$(. "$OS_RELEASE"; echo "${VERSION_ID:-}")
+  if [[ "$os_id" == ubuntu && "$os_version" == 18.04 ]]; then
+    log "Ubuntu 18.04 (JetPack 4): ROS Noetic does not install here; run the workspace in the"
+    log "Debian 12 container instead: tools/jetson/run_container.sh (docs/install_jetbot.md, section 2)"
+    exit 2
+  fi
+  if [[ "$os_id" == ubuntu && "$os_version" == 20.04 ]] || [[ -d /opt/ros/noetic ]]; then
+    log "Ubuntu 20.04 / ROS Noetic: this script would install Debian 12's ROS packages, which"
+    log "conflict with Noetic's. Use rosdep and requirements-noetic-py38.txt instead"
+    log "(docs/install_jetbot.md, section 3). Nothing was changed."
+    exit 2
+  fi
+  if [[ "$os_id" != debian && "$os_id" != raspbian ]] || [[ "${os_version%%.*}" != 12 ]]; then
+    log "warning: the robot profile is made for Debian 12 / Raspberry Pi OS bookworm, this is $os_id $os_version"
+  fi
+fi
+
 # The Debian packages of a profile, one per line.
 apt_packages() {
   if [[ "$PROFILE" == robot ]]; then
