@@ -6,7 +6,7 @@
     tools/robot_check.py motors  --driver jetbot|rosmaster [--port /dev/ttyUSB0]
     tools/robot_check.py battery [--port /dev/ttyUSB0]            # ROSMASTER expansion board
     tools/robot_check.py lidar   [--port /dev/rplidar]            # RPLIDAR through rplidar_ros
-    tools/robot_check.py mqtt    [--host 127.0.0.1] [--mqtt-port 1883]
+    tools/robot_check.py mqtt    [--host 127.0.0.1] [--mqtt-port 1883] [--username U --password P]
 
 Each prints one line, `<part>: OK <what was measured>` or `<part>: FAIL <why> -> <what to do>`,
 and exits 0 or 1. The ROS parts start the workspace's own node for the part (camera_publisher,
@@ -287,6 +287,8 @@ def check_mqtt(args, _ros=None):
     def on_subscribe(c, userdata, mid, reason_codes, properties):
         c.publish(topic, b"ping", qos=1)
 
+    if args.username:
+        client.username_pw_set(args.username, args.password)
     client.on_connect = on_connect
     client.on_subscribe = on_subscribe
     client.on_message = lambda c, u, m: got.set()
@@ -300,7 +302,8 @@ def check_mqtt(args, _ros=None):
     client.loop_start()
     try:
         if not connected.wait(args.timeout_s):
-            return False, "the broker did not accept the connection", "check its log"
+            return False, "the broker did not accept the connection", (
+                "does it want a user name and password (--username, --password)? see its log")
         if not got.wait(args.timeout_s):
             return False, "subscribed but the test message never came back", "check the ACLs"
         return True, "round trip through %s:%d in %.0f ms" % (
@@ -332,6 +335,8 @@ def main(argv=None):
     ap.add_argument("--low-v", type=float, default=10.5, help="battery: below this is FAIL, V")
     ap.add_argument("--host", default="127.0.0.1", help="mqtt: broker address")
     ap.add_argument("--mqtt-port", type=int, default=1883, help="mqtt: broker port")
+    ap.add_argument("--username", default="", help="mqtt: user name, if the broker wants one")
+    ap.add_argument("--password", default="", help="mqtt: password")
     ap.add_argument("--timeout-s", type=float, default=15.0)
     args = ap.parse_args(argv)
     if args.port is None:
