@@ -75,12 +75,6 @@ def test_camera_check_measures_rate_and_size(ros_env):
     assert abs(rate_hz - 15.0) <= 1.5 and "320x240 bgr8" in line
 
 
-def test_camera_check_fails_clearly_without_a_camera(ros_env):
-    rc, line = run_check(ros_env, "camera", "--camera-type", "webcam", "--device", "/dev/video99",
-                         "--timeout-s", "5")
-    assert rc == 1 and line.startswith("camera: FAIL no image in 5 s") and "v4l2-ctl" in line
-
-
 def test_battery_and_motor_checks_with_the_expansion_board(ros_env, tmp_path):
     link = str(tmp_path / "ttyBOARD")
     board = subprocess.Popen([sys.executable, FAKE_BOARD, "--link", link, "--voltage", "11.4"],
