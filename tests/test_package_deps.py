@@ -35,12 +35,14 @@ THIRD_PARTY = {
     "onnxruntime": "python3-onnxruntime-pip",
 }
 
-# Imported only inside try/except ImportError, with a fallback: not declared (rosdep would
-# otherwise install them everywhere). module -> why.
+# Imported only inside try/except ImportError (or after importlib.util.find_spec says it is
+# there), with a fallback: not declared (rosdep would otherwise install them everywhere).
+# module -> why.
 OPTIONAL = {
     "smbus2": "preferred over smbus when installed (jetbot_control_node.motorhat)",
     "jetbot": "the original jetbot library, used when present on a JetBot image",
     "torch": "TorchScript models on a PC; the robot profile runs the ONNX models",
+    "av": "web_video_server's vp8 stream, offered only where PyAV is installed",
 }
 
 # ROS packages the code imports or launches: rosdep keys of the same name (Debian 12's rosdep
@@ -172,7 +174,9 @@ def needed_keys(pkg):
                             or os.path.isfile(os.path.join(os.path.dirname(path), module + ".py"))):
                 continue
             if module in OPTIONAL:
-                if not guarded:
+                with open(path) as f:
+                    checked = re.search(r"find_spec\(\s*[\"']%s[\"']\s*\)" % module, f.read())
+                if not (guarded or checked):
                     unguarded.append((module, rel))
                 continue
             if module in THIRD_PARTY:

@@ -14,6 +14,10 @@
   <depend>morbot_common</depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rostopic</test_depend>
 </package>

@@ -15,6 +15,8 @@
   <depend>vision_msgs</depend>
   <depend>posenet</depend>
   <depend>morbot_common</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>std_srvs</depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-paho-mqtt</exec_depend>
   <exec_depend>mosquitto</exec_depend>
@@ -28,11 +30,11 @@
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>rplidar_ros</exec_depend>  <!-- follow_me.launch on the robot; not in Debian: build it in src/ -->
   <test_depend>rostest</test_depend>
-  <test_depend>std_srvs</test_depend>
   <test_depend>roslib</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>python3-rospkg</test_depend>
   <test_depend>python3-psutil</test_depend>
   <test_depend>python3-matplotlib</test_depend>
+  <test_depend>python3-yaml</test_depend>
 </package>
