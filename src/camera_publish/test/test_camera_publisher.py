@@ -198,7 +198,12 @@ class TestCameraPublisher(unittest.TestCase):
                     remaps=[("camera/image_raw", "/later/image_raw"), ("image_size", "/later/image_size")])
         images = Collector("/later/image_raw", Image)
         try:
-            time.sleep(3.0)
+            # Wait for the node to report the missing file (its start-up is slow on a loaded
+            # machine), then give it 2 s of retries that must stay silent.
+            deadline = time.time() + 15.0
+            while path not in node.output() and time.time() < deadline:
+                time.sleep(0.1)
+            time.sleep(2.0)
             self.assertEqual(images.snapshot(), [])
             errors = [l for l in node.output().splitlines() if "ERROR" in l and path in l]
             self.assertEqual(len(errors), 1, node.output())
@@ -228,7 +233,7 @@ class TestCameraPublisher(unittest.TestCase):
             def __init__(self):
                 self.cb = None
 
-            def subscribe(self, topic, cb):
+            def subscribe(self, topic, kind, cb):  # StreamHub's subscriber: topic, message kind, callback
                 self.cb = cb
                 return topic
 
@@ -237,7 +242,8 @@ class TestCameraPublisher(unittest.TestCase):
 
         def start_camera(colour, port):
             feed = Feed()
-            app = VideoServerApp(StreamHub(feed.subscribe, feed.unsubscribe), lambda: ["/cam"])
+            app = VideoServerApp(StreamHub(feed.subscribe, feed.unsubscribe),
+                                 lambda: {"/cam": "sensor_msgs/Image"})
             bound = app.start("127.0.0.1", port)
             stop = threading.Event()
 
