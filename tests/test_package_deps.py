@@ -45,6 +45,12 @@ OPTIONAL = {
     "av": "web_video_server's vp8 stream, offered only where PyAV is installed",
 }
 
+# Modules a package imports by name at run time (importlib / __import__ of a string), which the
+# AST walk cannot see: package -> {module: file that must name it in quotes}.
+DYNAMIC_IMPORTS = {
+    "jetbot_control_node": {"smbus": "src/jetbot_control_node/motorhat.py"},
+}
+
 # ROS packages the code imports or launches: rosdep keys of the same name (Debian 12's rosdep
 # rules map them to Debian's own ROS packages, e.g. rospy -> python3-rospy).
 ROS_PACKAGES = {
@@ -187,6 +193,12 @@ def needed_keys(pkg):
                 unknown.append((module, rel))
                 continue
             (test if is_test else runtime).setdefault(key, rel)
+    for module, rel_path in DYNAMIC_IMPORTS.get(pkg, {}).items():
+        with open(os.path.join(SRC, pkg, rel_path)) as f:
+            if re.search(r"[\"']%s[\"']" % module, f.read()):
+                runtime.setdefault(THIRD_PARTY[module], "%s/%s (by name)" % (pkg, rel_path))
+            else:
+                unknown.append((module, "no longer named in %s/%s: update DYNAMIC_IMPORTS" % (pkg, rel_path)))
     for other, is_test in launch_packages(pkg).items():
         if other == pkg:
             continue

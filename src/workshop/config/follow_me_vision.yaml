@@ -2,7 +2,7 @@
 # from other frame sizes are scaled first), times in seconds. Loaded by launch/follow_me.launch.
 
 person_class_id: 1               # "person" in the SSD COCO labels
-min_score: 0.65                  # detections below this confidence are ignored
+min_score: 0.45                  # detections below this confidence are ignored (NanoDet scores; sim and robot alike)
 max_disappeared_frames: 30       # ~2 s at 12-14 fps before the target counts as lost
 duplicate_overlap: 0.8           # a person box this much inside a better one is the same person twice: dropped
 max_match_distance_px: 120.0     # a box farther than this (or 0.75 x the box width) is a new person
@@ -41,3 +41,12 @@ image_size_topic: image_size
 mqtt_qos: 1
 mqtt_reconnect_min_s: 0.5
 mqtt_reconnect_max_s: 2.0
+# --- MQTT hardening (docs/security.md) ----------------------------------------------------
+mqtt_estop_topic: robot/estop    # every message here is an emergency stop (read on its own connection)
+mqtt_estop_qos: 1
+mqtt_max_payload_bytes: 4096     # larger payloads are refused before parsing
+mqtt_max_depth: 8                # JSON nested deeper is refused before parsing (a command is 1 level)
+mqtt_rate_limit_per_s: 100.0     # messages decoded per second (0: no limit); emergency_stop always passes
+mqtt_rate_burst: 50              # ... arriving at once
+mqtt_silent_timeout_s: 5.0       # a client that has heard nothing (not even its heartbeat) this long is replaced
+mqtt_password_file: ""           # file with the password on its first line (with mqtt_username); never the password itself

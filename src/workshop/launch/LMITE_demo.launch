@@ -19,6 +19,7 @@
   <arg name="web_port" default="8080"/>           <!-- 0: any free port (tests) -->
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
   <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
@@ -43,6 +44,7 @@
   </group>
 
   <node pkg="posenet" type="posenet_ros_node.py" name="posenet_node" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg posenet_config)" command="load"/>
     <param name="model_path" value="$(arg model_path)"/>
   </node>
@@ -52,7 +54,7 @@
   </node>
 
   <group if="$(arg with_controller)">
-    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
   </group>

@@ -20,6 +20,7 @@
   <arg name="web_address" default="0.0.0.0"/>
   <arg name="camera_rate" default="30"/>          <!-- sim: camera frames per second -->
   <arg name="plot" default=""/>                   <!-- sim: trajectory PNG written at shutdown -->
+  <arg name="image_transport" default="raw"/>     <!-- raw | compressed (camera/image_raw/compressed, JPEG) -->
   <group ns="$(arg robot_ns)">   <!-- every node below lives in the robot namespace -->
 
   <group unless="$(arg sim)">
@@ -45,6 +46,7 @@
   </group>
 
   <node pkg="segnet" type="segnet_ros_node.py" name="segnet_node" output="screen">
+    <param name="image_transport" value="$(arg image_transport)"/>
     <rosparam file="$(arg segnet_config)" command="load"/>
     <param name="method" value="$(arg segnet_method)"/>
     <param name="model_path" value="$(arg model_path)"/>
@@ -55,7 +57,7 @@
   </node>
 
   <group if="$(arg with_controller)">
-    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller">
+    <node pkg="jetbot_control_node" type="jetbot_controller.py" name="jetbot_controller" respawn="true" respawn_delay="0.5">
       <param name="driver" value="$(eval 'sim' if sim else 'jetbot')"/>
     </node>
   </group>

@@ -25,7 +25,7 @@
   <arg name="mqtt_port" default="1883"/>
   <arg name="mqtt_topic" default="robot/control"/>
   <arg name="mqtt_username" default=""/>          <!-- set both to require a login -->
-  <arg name="mqtt_password" default=""/>
+  <arg name="mqtt_password_file" default=""/>     <!-- file holding the password (never the password itself) -->
   <arg name="mqtt_tls_ca_file" default=""/>       <!-- clients: CA that signed the broker's cert -->
   <arg name="mqtt_tls_cert_file" default=""/>     <!-- clients: optional client certificate -->
   <arg name="mqtt_tls_key_file" default=""/>
@@ -35,10 +35,13 @@
   <arg name="broker_cafile" default=""/>
 
   <arg name="start_vision" default="true"/>       <!-- false: the vision program runs elsewhere -->
-  <!-- vision side confidence threshold: 0.65 (thesis) on the robot; the simulated person (a photo
-       seen from 0.25 m height) scores 0.5-0.75 on NanoDet, hence 0.45 in the sim -->
-  <arg name="min_score" default="$(eval 0.45 if sim else 0.65)"/>
-  <arg name="detect_threshold" default="$(eval 0.4 if sim else 0.5)"/>  <!-- detectnet's own threshold -->
+  <!-- One setting in the simulator and on the robot. The thesis's 0.65 (and the wiki's 0.5) were
+       chosen for SSD-MobileNet scores; the shipped NanoDet scores people lower: on real photos
+       (benchmarks/bench_person_recall.py) 0.4 keeps every close and whole-body person and finds
+       no person on people-free photos, and the simulated person (a photo seen from 0.25 m
+       height) scores 0.5-0.75. -->
+  <arg name="min_score" default="0.45"/>          <!-- vision side: a person box below this is ignored -->
+  <arg name="detect_threshold" default="0.4"/>    <!-- detectnet's own threshold -->
   <arg name="vision_config" default="$(find workshop)/config/follow_me_vision.yaml"/>
   <arg name="follower_config" default="$(find workshop)/config/autonomous_follower.yaml"/>
   <arg name="log_dir" default=""/>                <!-- CSV logs; empty: $ROS_HOME/follow_me_logs -->
@@ -54,7 +57,7 @@
       <param name="port" value="$(arg mqtt_port)"/>
       <param name="bind_address" value="$(arg broker_bind_address)"/>
       <param name="username" value="$(arg mqtt_username)"/>
-      <param name="password" value="$(arg mqtt_password)"/>
+      <param name="password_file" value="$(arg mqtt_password_file)"/>
       <param name="certfile" value="$(arg broker_certfile)"/>
       <param name="keyfile" value="$(arg broker_keyfile)"/>
       <param name="cafile" value="$(arg broker_cafile)"/>
@@ -103,7 +106,7 @@
       <param name="mqtt_port" value="$(arg mqtt_port)"/>
       <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
       <param name="mqtt_username" value="$(arg mqtt_username)"/>
-      <param name="mqtt_password" value="$(arg mqtt_password)"/>
+      <param name="mqtt_password_file" value="$(arg mqtt_password_file)"/>
       <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
       <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
       <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>
@@ -119,7 +122,7 @@
     <param name="mqtt_port" value="$(arg mqtt_port)"/>
     <param name="mqtt_topic" value="$(arg mqtt_topic)"/>
     <param name="mqtt_username" value="$(arg mqtt_username)"/>
-    <param name="mqtt_password" value="$(arg mqtt_password)"/>
+    <param name="mqtt_password_file" value="$(arg mqtt_password_file)"/>
     <param name="mqtt_tls_ca_file" value="$(arg mqtt_tls_ca_file)"/>
     <param name="mqtt_tls_cert_file" value="$(arg mqtt_tls_cert_file)"/>
     <param name="mqtt_tls_key_file" value="$(arg mqtt_tls_key_file)"/>

@@ -19,6 +19,16 @@ from workshop.cfg import SegDriveConfig
 from workshop.seg_drive_law import FloorDriveLaw
 
 
+def _ahead_m(cloud):
+    """The floor's far end straight ahead (m): the point of kind 2 in segnet's cloud, or None."""
+    for channel in cloud.channels:
+        if channel.name == "kind" and len(channel.values) == len(cloud.points):
+            for point, kind in zip(cloud.points, channel.values):
+                if int(kind) == 2:
+                    return float(point.x)
+    return None
+
+
 class SegDriveNode(LawNode):
     def __init__(self):
         self.law = FloorDriveLaw()
@@ -45,10 +55,12 @@ class SegDriveNode(LawNode):
         if msg.points:
             p = msg.points[0]
             centroid = (p.x, p.y)
+        ahead_m = _ahead_m(msg)
         with self.lock:
-            self._last_cloud_s = rospy.get_time()
+            now_s = rospy.get_time()
+            self._last_cloud_s = now_s
             width, height = self.image_size_px
-            linear, angular, reason = self.law.compute(centroid, width, height)
+            linear, angular, reason = self.law.compute(centroid, width, height, ahead_m, now_s)
             detail = self.law.last_detail
             self.publish(linear, angular)
         self.report(reason, detail)

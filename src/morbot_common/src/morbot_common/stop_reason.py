@@ -23,12 +23,16 @@ class StopReason(str, enum.Enum):
     NO_FACE = "no face in view"
     TARGET_IN_VIEW = "target in view"
     RECORDING = "recording the reference"
+    SEARCHING = "turning in place to look for floor"  # seg_drive's search_turn option
+    GAVE_UP = "gave up: no floor found in a full turn"
+    HOLDING = "target close: holding still, facing it"  # FTL up close
 
     @property
     def quiet(self):
         """True for the normal states (driving, start-up): logged as INFO, not as a warning."""
         return self in (StopReason.DRIVING, StopReason.WAITING, StopReason.NO_IMAGE_SIZE,
-                        StopReason.RECORDING, StopReason.TARGET_IN_VIEW)
+                        StopReason.RECORDING, StopReason.TARGET_IN_VIEW,
+                        StopReason.HOLDING)
 
     def __str__(self):
         return self.value
