@@ -14,5 +14,11 @@
   <depend>geometry_msgs</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>std_srvs</depend>
+  <exec_depend>cv_bridge</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-onnxruntime-pip</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -12,5 +12,12 @@
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>morbot_common</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rostopic</test_depend>
 </package>
