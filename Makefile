@@ -29,11 +29,15 @@ test:
 else
 ROBOT_TESTS ?= 1
 test: setup
-	@pc=ok; robot=skipped; tools/run_tests.sh $(ARGS) || pc=FAILED; \
+	@rm -f artifacts/test_results/summary.txt artifacts/test_results-robot/summary.txt; \
+	pc=ok; robot=skipped; results=artifacts/test_results; \
+	tools/run_tests.sh $(ARGS) || pc=FAILED; \
 	if [ -z "$(strip $(ARGS))" ] && [ "$(ROBOT_TESTS)" != 0 ]; then \
-	  robot=ok; { tools/setup.sh --robot --with-tests && tools/run_tests.sh --robot; } || robot=FAILED; \
+	  robot=ok; results="$$results artifacts/test_results-robot"; \
+	  { tools/setup.sh --robot --with-tests && tools/run_tests.sh --robot; } || robot=FAILED; \
 	fi; \
 	echo "make test: PC profile $$pc, robot profile $$robot (logs: artifacts/test_results*/)"; \
+	tools/test_summary.sh $$results; \
 	[ $$pc = ok ] && [ $$robot != FAILED ]
 endif
 

@@ -6,13 +6,14 @@ import it as `benchlib`. Needs tools/env.sh sourced (rosgraph, roscore on PATH) 
 start_roscore().
 """
 import os
-import signal
 import socket
 import subprocess
 import tempfile
 import time
 
 import numpy as np
+
+from morbot_common.testing import terminate_group
 
 W, H = 640, 480  # camera frame size, px
 
@@ -33,18 +34,8 @@ def spawn(cmd, env, log_path=None):
 
 
 def kill_group(proc, wait_s=3.0):
-    """Stop proc's whole process group: SIGINT, then SIGTERM, then SIGKILL, waiting up to
-    wait_s seconds after each for proc to exit."""
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=wait_s)
-            return
-        except subprocess.TimeoutExpired:
-            continue
+    """Stop proc's whole process group (morbot_common.testing.terminate_group)."""
+    terminate_group(proc, wait_s)
 
 
 def private_ros_env(prefix):

@@ -220,6 +220,9 @@ def main(argv=None):
     for name in failures:
         print("FAILED: " + name)
     print("%d passed, %d failed" % (passed, failed))
+    # For `make test`, which adds the PC and robot suites up into one closing line.
+    with open(os.path.join(ARTIFACTS, "summary.txt"), "w") as f:
+        f.write("%d %d\n" % (passed, failed))
     return 0 if failed == 0 and passed > 0 else 1
 
 

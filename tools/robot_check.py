@@ -18,7 +18,6 @@ import argparse
 import math
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -39,18 +38,10 @@ def free_port():
 
 
 def stop_group(proc, wait_s=5.0):
-    if proc is None or proc.poll() is not None:
-        return
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(wait_s)
-            return
-        except subprocess.TimeoutExpired:
-            continue
+    """Stop proc's whole process group (morbot_common.testing.terminate_group)."""
+    from morbot_common.testing import terminate_group
+
+    terminate_group(proc, wait_s)
 
 
 class Ros:
@@ -110,30 +101,11 @@ class Ros:
         return False
 
 
-class Collector:
-    def __init__(self, topic, kind):
-        import rospy
+def recorder(topic, kind):
+    """A TopicRecorder (morbot_common), imported only once ROS is set up."""
+    from morbot_common.topic_recorder import TopicRecorder
 
-        self.msgs = []
-        self.lock = threading.Lock()
-        self.sub = rospy.Subscriber(topic, kind, self._cb, queue_size=50, buff_size=2 ** 24)
-
-    def _cb(self, msg):
-        with self.lock:
-            self.msgs.append((time.time(), msg))
-
-    def wait_for(self, count, timeout_s):
-        deadline = time.time() + timeout_s
-        while time.time() < deadline:
-            with self.lock:
-                if len(self.msgs) >= count:
-                    return True
-            time.sleep(0.05)
-        return False
-
-    def since(self, t0):
-        with self.lock:
-            return [(t, m) for t, m in self.msgs if t >= t0]
+    return TopicRecorder(topic, kind, queue_size=50)
 
 
 def errors_in(text):
@@ -151,7 +123,7 @@ def check_camera(args, ros):
         params["pipeline"] = args.pipeline
     if args.camera_type == "mjpeg_tcp":
         params["url"] = args.url
-    images = Collector(NS + "/camera/image_raw", Image)
+    images = recorder(NS + "/camera/image_raw", Image)
     proc = ros.start("camera_publish", "camera_publisher.py", "camera_publisher", params)
     if not images.wait_for(1, args.timeout_s):
         why = (errors_in(ros.node_log("camera_publisher")) or ["no frame, no error"])[-1]
@@ -187,7 +159,7 @@ def check_motors(args, ros):
     name = "jetbot_controller"
     measured = None
     if args.driver == "rosmaster":
-        measured = Collector(NS + "/vel_measured", Twist)
+        measured = recorder(NS + "/vel_measured", Twist)
     ros.start("jetbot_control_node", "jetbot_controller.py", name,
               {"driver": args.driver, "port": args.port, "cmd_timeout": 0.5})
     pub = rospy.Publisher(NS + "/cmd_vel", Twist, queue_size=1)
@@ -229,7 +201,7 @@ def check_motors(args, ros):
 def check_battery(args, ros):
     from sensor_msgs.msg import BatteryState
 
-    battery = Collector(NS + "/battery", BatteryState)
+    battery = recorder(NS + "/battery", BatteryState)
     ros.start("jetbot_control_node", "jetbot_controller.py", "jetbot_controller",
               {"driver": "rosmaster", "port": args.port, "cmd_timeout": 0.5})
     if not battery.wait_for(1, args.timeout_s):
@@ -254,7 +226,7 @@ def check_lidar(args, ros):
             "clone it into src/ and rebuild (docs/install_rosmaster.md, step LiDAR)")
     if not os.path.exists(args.port):
         return False, "%s does not exist" % args.port, "`ls -l /dev/ttyUSB*`; pass --port"
-    scans = Collector(NS + "/scan", LaserScan)
+    scans = recorder(NS + "/scan", LaserScan)
     ros.start("rplidar_ros", "rplidarNode", "rplidar",
               {"serial_port": args.port, "serial_baudrate": 115200, "frame_id": "laser"})
     if not scans.wait_for(3, args.timeout_s):

@@ -30,37 +30,9 @@ from std_msgs.msg import Int32MultiArray
 from morbot_common.compressed import decode_compressed
 from morbot_common.image_codec import array_to_image, image_to_bgr
 from morbot_common.testing import artifacts_dir
+from morbot_common.topic_recorder import TopicRecorder
 
 PKG = "camera_publish"
-
-
-class Collector:
-    """Keeps every message of a topic with its receipt time."""
-
-    def __init__(self, topic, kind):
-        self.msgs = []
-        self.lock = threading.Lock()
-        self.sub = rospy.Subscriber(topic, kind, self._cb, queue_size=100, buff_size=2 ** 24)
-
-    def _cb(self, msg):
-        with self.lock:
-            self.msgs.append((time.time(), msg))
-
-    def wait_for(self, count, timeout_s):
-        deadline = time.time() + timeout_s
-        while time.time() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if len(self.msgs) >= count:
-                    return True
-            time.sleep(0.02)
-        return False
-
-    def snapshot(self):
-        with self.lock:
-            return list(self.msgs)
-
-    def close(self):
-        self.sub.unregister()
 
 
 class Node:
@@ -119,8 +91,8 @@ class TestCameraPublisher(unittest.TestCase):
         rospy.init_node("test_camera_publisher")
 
     def test_1_file_source_publishes_at_the_requested_rate_size_and_encoding(self):
-        images = Collector("/camera/image_raw", Image)
-        sizes = Collector("/image_size", Int32MultiArray)
+        images = TopicRecorder("/camera/image_raw", Image)
+        sizes = TopicRecorder("/image_size", Int32MultiArray)
         try:
             self.assertTrue(images.wait_for(1, 20.0), "no image on /camera/image_raw")
             t_start = time.time()
@@ -152,8 +124,8 @@ class TestCameraPublisher(unittest.TestCase):
         self.assertEqual(list(late.data), [320, 240])
 
     def test_1b_the_compressed_twin_carries_the_same_frames_as_jpeg(self):
-        images = Collector("/camera/image_raw", Image)
-        jpegs = Collector("/camera/image_raw/compressed", CompressedImage)
+        images = TopicRecorder("/camera/image_raw", Image)
+        jpegs = TopicRecorder("/camera/image_raw/compressed", CompressedImage)
         try:
             self.assertTrue(jpegs.wait_for(1, 20.0), "no image on /camera/image_raw/compressed")
             t_start = time.time()
@@ -181,7 +153,7 @@ class TestCameraPublisher(unittest.TestCase):
         node = Node("cam_missing", {"camera_type": "webcam", "device": "/dev/video99",
                                     "retry_initial_s": 0.2, "retry_max_s": 1.0},
                     remaps=[("camera/image_raw", "/missing/image_raw"), ("image_size", "/missing/image_size")])
-        images = Collector("/missing/image_raw", Image)
+        images = TopicRecorder("/missing/image_raw", Image)
         try:
             deadline = time.time() + 15.0
             while "/dev/video99" not in node.output() and time.time() < deadline:
@@ -224,7 +196,7 @@ class TestCameraPublisher(unittest.TestCase):
         node = Node("cam_later", {"camera_type": "file", "file": path, "fps": 10,
                                   "retry_initial_s": 0.2, "retry_max_s": 1.0},
                     remaps=[("camera/image_raw", "/later/image_raw"), ("image_size", "/later/image_size")])
-        images = Collector("/later/image_raw", Image)
+        images = TopicRecorder("/later/image_raw", Image)
         try:
             # Wait for the node to report the missing file (its start-up is slow on a loaded
             # machine), then give it 2 s of retries that must stay silent.
@@ -290,7 +262,7 @@ class TestCameraPublisher(unittest.TestCase):
                                 "height": 120, "timeout_s": 2.0, "retry_initial_s": 0.2,
                                 "retry_max_s": 1.0},
                     remaps=[("camera/image_raw", "/url/image_raw"), ("image_size", "/url/image_size")])
-        images = Collector("/url/image_raw", Image)
+        images = TopicRecorder("/url/image_raw", Image)
         try:
             self.assertTrue(images.wait_for(5, 15.0), node.output())
             self.assertGreater(image_to_bgr(images.snapshot()[-1][1])[60, 80, 1], 180)

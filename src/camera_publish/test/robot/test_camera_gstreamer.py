@@ -12,7 +12,6 @@
 import os
 import socket
 import subprocess
-import threading
 import time
 import unittest
 
@@ -26,39 +25,11 @@ from std_msgs.msg import Int32MultiArray
 from camera_publish.sources import mjpeg_tcp_server_pipeline
 from morbot_common.image_codec import image_to_bgr
 from morbot_common.testing import artifacts_dir, terminate_group
+from morbot_common.topic_recorder import TopicRecorder
 
 PKG = "camera_publish"
 TEST_SOURCE = ("videotestsrc is-live=true pattern=smpte ! "
                "video/x-raw, width=(int)640, height=(int)480, framerate=(fraction)30/1")
-
-
-class Collector:
-    """Keeps every message of a topic with its receipt time."""
-
-    def __init__(self, topic, kind):
-        self.msgs = []
-        self.lock = threading.Lock()
-        self.sub = rospy.Subscriber(topic, kind, self._cb, queue_size=200, buff_size=2 ** 24)
-
-    def _cb(self, msg):
-        with self.lock:
-            self.msgs.append((time.time(), msg))
-
-    def wait_for(self, count, timeout_s):
-        deadline = time.time() + timeout_s
-        while time.time() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if len(self.msgs) >= count:
-                    return True
-            time.sleep(0.02)
-        return False
-
-    def since(self, t0):
-        with self.lock:
-            return [(t, m) for t, m in self.msgs if t >= t0]
-
-    def close(self):
-        self.sub.unregister()
 
 
 def free_port():
@@ -110,7 +81,7 @@ class TestCameraGstreamer(unittest.TestCase):
         self.assertTrue(smpte_bars_ok(bgr), "%s: the picture is not the test source's bars" % label)
 
     def test_1_gstreamer_pipeline_publishes_30_hz_640x480_stamped_frames(self):
-        images = Collector("/camera/image_raw", Image)
+        images = TopicRecorder("/camera/image_raw", Image)
         try:
             self.check_stream("videotestsrc", images, 30.0, (640, 480))
         finally:
@@ -135,7 +106,7 @@ class TestCameraGstreamer(unittest.TestCase):
         node = subprocess.Popen(["rosrun", PKG, "camera_publisher.py", "__name:=container_camera"],
                                 stdout=node_log, stderr=subprocess.STDOUT, env=env,
                                 start_new_session=True)
-        images = Collector("/container/camera/image_raw", Image)
+        images = TopicRecorder("/container/camera/image_raw", Image)
         try:
             self.check_stream("container_tcp_mjpeg", images, 30.0, (320, 240))
             self.assertIsNone(server.poll(), "the stand-in host stream stays up")

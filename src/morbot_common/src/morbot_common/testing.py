@@ -6,7 +6,7 @@ terminate_group(proc): stop a helper process started with start_new_session=True
 """
 import os
 import signal
-import subprocess
+import time
 
 import numpy as np
 
@@ -36,12 +36,23 @@ def quadrant_pattern(w=160, h=120):
 
 
 def terminate_group(proc, wait_s=5.0):
-    """SIGTERM to proc's process group, SIGKILL if proc is still there after wait_s seconds;
-    nothing when proc has already exited. proc must lead its own group (start_new_session)."""
-    if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGTERM)
+    """Stop proc's whole process group (proc must lead it: start_new_session=True): SIGINT, then
+    SIGTERM, then SIGKILL, each time waiting up to wait_s seconds until no process of the group
+    is left. The group, not just proc, is what counts: a wrapper such as faketime or roslaunch
+    may exit at once while its child ignores the signal and would otherwise live on."""
+    if proc is None:
+        return
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
         try:
-            proc.wait(wait_s)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            break
+        deadline = time.monotonic() + wait_s
+        while time.monotonic() < deadline:
+            proc.poll()  # reap the leader, or the group never looks empty
+            try:
+                os.killpg(proc.pid, 0)
+            except ProcessLookupError:
+                return
+            time.sleep(0.05)
+    proc.poll()
