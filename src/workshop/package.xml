@@ -28,13 +28,14 @@
   <exec_depend>web_video_server</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>      <!-- classroom_sim.py reads the robot list -->
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>rplidar_ros</exec_depend>  <!-- follow_me.launch on the robot; not in Debian: build it in src/ -->
   <test_depend>rostest</test_depend>
   <test_depend>roslib</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rosnode</test_depend>
-  <test_depend>python3-rospkg</test_depend>
+  <test_depend>rosgraph</test_depend>
   <test_depend>python3-psutil</test_depend>
   <test_depend>python3-matplotlib</test_depend>
-  <test_depend>python3-yaml</test_depend>
 </package>
