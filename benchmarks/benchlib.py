@@ -6,23 +6,15 @@ import it as `benchlib`. Needs tools/env.sh sourced (rosgraph, roscore on PATH) 
 start_roscore().
 """
 import os
-import socket
 import subprocess
 import tempfile
 import time
 
 import numpy as np
 
-from morbot_common.testing import terminate_group
+from morbot_common.testing import free_port, terminate_group  # noqa: F401 (benchlib.free_port)
 
 W, H = 640, 480  # camera frame size, px
-
-
-def free_port():
-    """A TCP port on 127.0.0.1 that is free now (the OS picks it)."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def spawn(cmd, env, log_path=None):

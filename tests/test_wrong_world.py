@@ -4,20 +4,14 @@ Runs the real `roslaunch workshop FTL_demo.launch sim:=true` with its own master
 """
 import os
 import signal
-import socket
 import subprocess
 import tempfile
 import time
 
 import pytest
 
+from morbot_common.testing import free_port
 from sim_bot.world import WorldError, world_path
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_unknown_world_error_lists_the_worlds_and_the_close_names():

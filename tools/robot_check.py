@@ -18,7 +18,6 @@ import argparse
 import math
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
@@ -30,11 +29,10 @@ NS = "/robot_check"
 
 
 def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+    """A free TCP port on 127.0.0.1 (morbot_common.testing.free_port)."""
+    from morbot_common.testing import free_port as pick
+
+    return pick()
 
 
 def stop_group(proc, wait_s=5.0):

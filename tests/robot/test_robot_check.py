@@ -5,7 +5,6 @@ MQTT. One roscore (free port) serves all of them, as the robot's master would.""
 import os
 import re
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
@@ -13,20 +12,14 @@ import time
 
 import pytest
 
+from morbot_common.testing import free_port
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CHECK = os.path.join(ROOT, "tools", "robot_check.py")
 FAKE_BOARD = os.path.join(ROOT, "src", "jetbot_control_node", "test", "fake_rosmaster_board.py")
 TEST_PIPELINE = ("videotestsrc is-live=true ! video/x-raw, width=(int)320, height=(int)240, "
                  "framerate=(fraction)15/1 ! videoconvert ! video/x-raw, format=(string)BGR ! "
                  "appsink drop=true max-buffers=1 sync=false")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def stop(proc):

@@ -10,7 +10,6 @@
   with the bars in place.
 """
 import os
-import socket
 import subprocess
 import time
 import unittest
@@ -24,20 +23,12 @@ from std_msgs.msg import Int32MultiArray
 
 from camera_publish.sources import mjpeg_tcp_server_pipeline
 from morbot_common.image_codec import image_to_bgr
-from morbot_common.testing import artifacts_dir, terminate_group
+from morbot_common.testing import artifacts_dir, free_port, terminate_group
 from morbot_common.topic_recorder import TopicRecorder
 
 PKG = "camera_publish"
 TEST_SOURCE = ("videotestsrc is-live=true pattern=smpte ! "
                "video/x-raw, width=(int)640, height=(int)480, framerate=(fraction)30/1")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def smpte_bars_ok(bgr, tolerance=40):

@@ -3,9 +3,11 @@
 artifacts_dir(name): where a test writes figures, plots and logs for a human to read.
 quadrant_pattern(w, h): a BGR test image whose orientation and colour order can be checked.
 terminate_group(proc): stop a helper process started with start_new_session=True.
+free_port(): a TCP port on 127.0.0.1 that is free now.
 """
 import os
 import signal
+import socket
 import time
 
 import numpy as np
@@ -56,3 +58,10 @@ def terminate_group(proc, wait_s=5.0):
                 return
             time.sleep(0.05)
     proc.poll()
+
+
+def free_port():
+    """A TCP port on 127.0.0.1 that is free now (the OS picks it)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
