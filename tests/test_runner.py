@@ -1,8 +1,11 @@
-"""The test runner itself: a failing pytest or a failing rostest must make it exit non-zero."""
+"""The test runner itself: a failing pytest or a failing rostest must make it exit non-zero; and
+the rostests it finds keep one naming pattern."""
+import glob
 import os
 import subprocess
 import sys
 import textwrap
+import xml.etree.ElementTree as ET
 
 import pytest
 
@@ -156,3 +159,39 @@ def test_a_pytest_that_fails_once_then_passes_is_named_flaky_and_a_real_failure_
     assert "FLAKY" in out and "test_flaky" in out.split("FLAKY", 1)[1].splitlines()[0], out
     failed = [line for line in out.splitlines() if line.startswith("FAILED: ")]
     assert len(failed) == 1 and "test_broken" in failed[0] and "always wrong" in failed[0], out
+
+
+def _in_test_folders(pattern):
+    return sorted(glob.glob(os.path.join(ROOT, "src", "*", "test", pattern)))
+
+
+def _rostest_scripts():
+    """{(package, .test file name): [type= of each <test>]} for every .test file the runner runs."""
+    found = {}
+    for path in _in_test_folders("*.test"):
+        pkg = os.path.basename(os.path.dirname(os.path.dirname(path)))
+        found[(pkg, os.path.basename(path))] = [t.get("type") for t in ET.parse(path).iter("test")]
+    return found
+
+
+def test_every_rostest_runs_a_name_node_py_script_of_its_own_package():
+    """The script a <name>.test runs is test/<name>_node.py; one script shared by several .test
+    files keeps one common <stem>_node.py. Modules they share are *_testlib.py, and nothing else
+    in a package's test/ folder is named like a pytest or rostest script."""
+    scripts = _rostest_scripts()
+    assert len(scripts) >= 40, scripts  # the workspace has 43 .test files
+    users = {}
+    for (pkg, test_file), types in scripts.items():
+        assert len(types) == 1, "%s/%s has %d <test> elements" % (pkg, test_file, len(types))
+        users.setdefault((pkg, types[0]), []).append(test_file)
+    for (pkg, script), test_files in sorted(users.items()):
+        path = os.path.join(ROOT, "src", pkg, "test", script)
+        assert script.endswith("_node.py"), "%s/%s runs %s" % (pkg, test_files, script)
+        assert os.path.isfile(path) and os.access(path, os.X_OK), path + " (missing or not executable)"
+        if len(test_files) == 1:
+            assert test_files[0][:-len(".test")] + "_node.py" == script, (pkg, test_files, script)
+    for path in _in_test_folders("*.py"):
+        pkg, name = path.split(os.sep)[-3], os.path.basename(path)
+        assert not (name.startswith("test_") or name.endswith(("_test.py", "_check.py"))), path
+        if name.endswith("_node.py"):
+            assert (pkg, name) in users, path + " is run by no .test file"

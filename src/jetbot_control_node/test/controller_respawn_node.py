@@ -14,7 +14,7 @@ import rostest
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Bool
 
-from controller_test_helpers import node_pid, wait_for, wait_for_new_pid, wait_for_node
+from controller_testlib import node_pid, wait_for, wait_for_new_pid, wait_for_node
 from morbot_common.cmd_vel import CmdVelPublisher
 
 

@@ -233,4 +233,4 @@ class DetectNetNodeTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("detectnet", "detectnet_node", DetectNetNodeTest, sys.argv)
+    rostest.rosrun("detectnet", "detectnet_photo", DetectNetNodeTest, sys.argv)

@@ -9,7 +9,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 
-from controller_test_helpers import CmdVelPublisher, twist, wait_for, wait_for_node
+from controller_testlib import CmdVelPublisher, twist, wait_for, wait_for_node
 
 
 class SimControllerTest(unittest.TestCase):

@@ -226,4 +226,4 @@ class SimBotNodeTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("sim_bot", "sim_bot_node", SimBotNodeTest)
+    rostest.rosrun("sim_bot", "sim_bot_jetbot", SimBotNodeTest)

@@ -9,7 +9,7 @@ import unittest
 import rospy
 import rostest
 
-from controller_test_helpers import CmdVelPublisher, node_pid, twist, wait_for, wait_for_node
+from controller_testlib import CmdVelPublisher, node_pid, twist, wait_for, wait_for_node
 
 
 class MotorLog(object):

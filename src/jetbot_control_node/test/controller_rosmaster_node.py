@@ -17,7 +17,7 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import BatteryState
 from std_msgs.msg import ColorRGBA, Float32, UInt16
 
-from controller_test_helpers import (CmdVelPublisher, RosoutWatcher, node_pid, twist, wait_for,
+from controller_testlib import (CmdVelPublisher, RosoutWatcher, node_pid, twist, wait_for,
                                      wait_for_new_pid, wait_for_node)
 from jetbot_control_node import rosmaster_protocol as rp
 from morbot_common.testing import terminate_group
