@@ -17,7 +17,7 @@ import numpy as np
 
 from workshop.follow_me import protocol
 from workshop.follow_me.broker import Mosquitto
-from workshop.follow_me.follower import FollowerCore
+from workshop.follow_me.follow_law import FollowerCore
 from workshop.follow_me.lidar import LidarSectors
 from workshop.follow_me.mqtt_link import MqttLink
 from workshop.follow_me.protocol import Command

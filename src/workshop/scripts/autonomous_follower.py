@@ -3,7 +3,7 @@
 
 MQTT `robot/control` commands + /scan -> /cmd_vel (linear.x forward, linear.y sideways,
 angular.z) and the light-bar colour on /led, for jetbot_control_node's rosmaster (or sim)
-driver. The logic is workshop.follow_me.follower.FollowerCore; this file wires it to ROS, MQTT
+driver. The logic is workshop.follow_me.follow_law.FollowerCore; this file wires it to ROS, MQTT
 and the CSV logs. See src/workshop/docs/follow_me.md.
 """
 import json
@@ -22,7 +22,7 @@ from morbot_common.ros_params import get_param
 from morbot_common.tunable import TunableParams
 from workshop.cfg import AutonomousFollowerConfig
 from workshop.follow_me import csv_log, protocol
-from workshop.follow_me.follower import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
+from workshop.follow_me.follow_law import EMERGENCY, LED_OFF, FollowerCore, FollowerParams
 from workshop.follow_me.intake import CommandIntake
 from workshop.follow_me.lidar import LidarSectors
 from morbot_common.log_throttle import LogThrottle

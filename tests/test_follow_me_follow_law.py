@@ -1,8 +1,8 @@
 """Robot-side command state machine (src/workshop/docs/follow_me.md) on hand-built commands and scans."""
 import pytest
 
-from workshop.follow_me import follower as fl
-from workshop.follow_me.follower import FollowerCore, FollowerParams
+from workshop.follow_me import follow_law as fl
+from workshop.follow_me.follow_law import FollowerCore, FollowerParams
 from workshop.follow_me.lidar import ScanSummary
 from workshop.follow_me.protocol import Command
 
