@@ -38,29 +38,13 @@ import rostest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
-from std_srvs.srv import Trigger
 
-from ftl_testlib import (CAMERAMAN_BILLBOARD_WIDTH_M, CAMERAMAN_BODY_OFFSET_WIDTHS, Recorder,
-                         artifacts_dir, geometry)
+from ftl_testlib import Recorder, approach_and_hold, artifacts_dir, check_follow, follow_walk
 from line_follow_testlib import GroundTruth, LapCounter, rms
 from sim_bot.world import load_world
 
-DESIRED_SIZE_PX = 0.4 * 640
-WINDOW_S = 3.0
-SETTLE_LIMIT_S = 40.0
-FOLLOW_S = 12.0
 LAP_LIMIT_S = 70.0          # from the first r2 state; the lap takes ~30 s at 0.3 m/s
-BODY_OFFSET_M = CAMERAMAN_BODY_OFFSET_WIDTHS * CAMERAMAN_BILLBOARD_WIDTH_M
 SHARED_TOPICS = ("/rosout", "/tf", "/tf_static")
-
-
-def track(states):
-    """[(distance m, heading error deg, robot x, y)] to the first target of each state."""
-    out = []
-    for s in states:
-        d, h = geometry(s["robot"], s["targets"][0], BODY_OFFSET_M)
-        out.append((d, h, s["robot"]["x"], s["robot"]["y"]))
-    return out
 
 
 class FrameRecorder:
@@ -125,57 +109,14 @@ class TwoRobotsSimTest(unittest.TestCase):
         self.assertEqual(frames.frames.get("/r2/scan"), ("r2/laser", ""))
 
         # 2. r1: Follow the Leader (approach, hold, follow), as ftl_sim_follow demands
-        t_start = rospy.get_time()
-        start = track(ftl.states_between(0))[-1]
-        settled_at = None
-        while rospy.get_time() - t_start < SETTLE_LIMIT_S:
-            time.sleep(0.5)
-            now = rospy.get_time()
-            if now - t_start < WINDOW_S + 1.0:
-                continue
-            win = track(ftl.states_between(now - WINDOW_S, now))
-            d = np.array([w[0] for w in win])
-            h = np.array([w[1] for w in win])
-            if len(win) > 10 and d.max() - d.min() <= 0.3 and np.abs(h).max() <= 10.0 and \
-                    d.mean() < start[0] - 0.1:
-                settled_at = now
-                break
-        self.assertIsNotNone(settled_at, "r1 did not settle within %.0f s: start %s, now %s, %.1f "
-                             "detections/s" % (SETTLE_LIMIT_S, start, track(ftl.states_between(0))[-1],
-                                               len(ftl.dets_between(t_start)) / SETTLE_LIMIT_S))
-        time.sleep(WINDOW_S)
-        hold = track(ftl.states_between(settled_at, rospy.get_time()))
-        dist = np.array([w[0] for w in hold])
-        head = np.array([w[1] for w in hold])
-        settled_dist = float(np.median(dist))
-        sizes = [(b[4] + b[5]) / 2.0 for _, _, boxes in ftl.dets_between(settled_at)
-                 for b in boxes if b[0] == 1]
-        self.assertTrue(sizes, "r1: no person detections while settled")
-        self.assertLessEqual(np.abs(dist - settled_dist).max(), 0.15)
-        self.assertLessEqual(np.abs(head).max(), 10.0)
-        self.assertAlmostEqual(float(np.median(sizes)), DESIRED_SIZE_PX, delta=0.15 * DESIRED_SIZE_PX)
-        rospy.wait_for_service("/r1/sim_bot/start_motion", timeout=10)
-        self.assertTrue(rospy.ServiceProxy("/r1/sim_bot/start_motion", Trigger)().success)
-        t_walk = rospy.get_time()
-        time.sleep(FOLLOW_S)
-        follow = track(ftl.states_between(t_walk))
-        fd = np.array([w[0] for w in follow])
-        fh = np.array([w[1] for w in follow])
-        path_m = float(np.sum(np.hypot(np.diff([w[2] for w in follow]), np.diff([w[3] for w in follow]))))
-        person = ftl.states_between(rospy.get_time() - 1.0)[-1]["targets"][0]
-        person_moved_m = float(math.hypot(person["x"] - 2.7, person["y"] - 0.6))
-        summary["r1_ftl"] = {
-            "start_distance_m": start[0], "settle_time_s": settled_at - t_start,
-            "settled_distance_m": settled_dist, "rest_box_size_px": float(np.median(sizes)),
-            "follow_max_deviation_m": float(np.abs(fd - settled_dist).max()),
-            "follow_min_distance_m": float(fd.min()), "final_heading_error_deg": float(fh[-1]),
-            "robot_path_m": path_m, "person_moved_m": person_moved_m,
-            "detections_hz": len(ftl.dets_between(t_walk)) / FOLLOW_S}
-        self.assertGreater(person_moved_m, 1.5, "the person did not walk")
-        self.assertGreater(path_m, 0.5, "r1 did not follow")
-        self.assertLessEqual(np.abs(fd - settled_dist).max(), 0.5)
-        self.assertGreaterEqual(fd.min(), 0.4)
-        self.assertLessEqual(abs(fh[-1]), 10.0)
+        hold = approach_and_hold(self, ftl, who="r1")
+        walk = follow_walk(ftl, hold["settled_distance_m"], ns="/r1")
+        summary["r1_ftl"] = {k: v for k, v in dict(hold, **walk).items() if k in (
+            "start_distance_m", "settle_time_s", "settled_distance_m", "rest_box_size_px",
+            "follow_max_deviation_m", "final_heading_error_deg", "robot_path_m", "person_moved_m",
+            "detections_hz")}
+        summary["r1_ftl"]["follow_min_distance_m"] = walk["follow_distance_m"][0]
+        check_follow(self, walk, who="r1")
 
         # 3. r2: one lap of the yellow loop, as line_follow_yellow demands
         world = load_world("line_track_yellow")
