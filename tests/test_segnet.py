@@ -37,19 +37,19 @@ def _inside(mask, centroid):
 
 # --- the real photograph ---------------------------------------------------------------------
 @pytest.mark.parametrize("side", ["left", "right"])
-def test_the_concrete_floor_of_a_real_garage_photo_is_found_with_iou_above_0_8(side):
+def test_the_concrete_floor_of_a_real_garage_photo_is_found_with_iou_above_0_85(side):
     bgr, truth, valid = seg_fixtures.motorcycle_photo(side)
     # the garage camera's mount is not known: appearance only (the top-band rule instead)
     result = _segment_steady(AppearanceFloorSegmenter(AppearanceConfig(use_geometry=False)), bgr)
     floor = result.floor_full()
     score = seg_fixtures.iou(floor, truth, valid)
     print("motorcycle photo (%s): IoU %.3f, centroid %s" % (side, score, result.centroid_px))
-    assert score >= 0.8
+    assert score >= 0.85   # measured: left 0.855, right 0.868
     assert result.centroid_px is not None and _inside(truth, result.centroid_px)
     # the motorcycle and the shelves are not floor: almost nothing of the floor mask lies on
-    # pixels the ground truth calls "not floor"
+    # pixels the ground truth calls "not floor" (the black tyres beside their shadows included)
     false_share = float((floor.astype(bool) & valid & ~truth).sum()) / float(floor.sum())
-    assert false_share < 0.15   # measured: left 0.07, right 0.13 (bench legs, tyre edges)
+    assert false_share < 0.1   # measured: left 0.05, right 0.06 (bench legs, tyre edges)
 
 
 # --- simulated frames --------------------------------------------------------------------------

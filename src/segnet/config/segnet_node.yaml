@@ -12,7 +12,7 @@ ref_height_frac: 0.2          # reference region height above the bottom, fracti
 ref_bottom_offset_frac: 0.0   # rows skipped at the bottom (e.g. the robot's own bumper in view)
 grow_lightness_step: 9.0      # largest lightness jump between neighbouring floor pixels (Lab units, 0 = no growing)
 grow_chroma_step: 3.0         # largest chroma (a, b) jump between neighbouring floor pixels
-shadow_tolerance: 0.7         # relative darkening still counted as floor (shadows), 0..0.9
+shadow_tolerance: 0.75        # relative darkening still counted as floor (shadows), 0..0.9; darker than that is never floor
 highlight_tolerance: 0.15     # relative brightening still counted as floor (light spots), 0..1
 chroma_tolerance_bins: 1.0    # how far the floor's tint may drift (histogram bins of 8 Lab units)
 hist_blur_bins: 0.8           # smoothing of the floor histogram along lightness and texture

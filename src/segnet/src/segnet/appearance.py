@@ -10,7 +10,10 @@ the "reference region") shows what the floor looks like right now. Each frame:
    region, with lightness-scaled copies of every reference pixel so shadows on the floor still
    count as floor;
 4. classify: a pixel is floor when its bin is at least as likely as the least likely few percent
-   of the reference pixels (`sensitivity` = share of reference pixels accepted);
+   of the reference pixels (`sensitivity` = share of reference pixels accepted) and it is no
+   darker than a shadow can make the floor: (1 - `shadow_tolerance`) times the reference's median
+   lightness (a dark tyre or the gap under a shelf is not floor just because the reference region
+   holds some floor in shadow);
 5. post-process (segnet.floor_mask): smooth over time, open/close, keep the region connected to
    the bottom of the image, centroid.
 
@@ -47,7 +50,9 @@ class AppearanceConfig:
     chroma_range: (low, high) of OpenCV's 8-bit a and b channels covered by the chroma bins
         (values outside are clipped to the end bins; real surfaces rarely leave 64..192).
     texture_max: gradient magnitude (8-bit Lab L units per pixel) mapped onto the last bin.
-    shadow_tolerance: 0..0.9, relative darkening still accepted as the same floor (shadows).
+    shadow_tolerance: 0..0.9, relative darkening still accepted as the same floor (shadows);
+        a pixel darker than (1 - shadow_tolerance) times the reference region's median
+        lightness is never floor.
     highlight_tolerance: 0..1, relative brightening still accepted (light spots); kept small
         because white walls and bright objects are what a floor model must not swallow.
     hist_blur_bins: Gaussian smoothing of the histogram along lightness and texture, in bins
@@ -90,7 +95,7 @@ class AppearanceConfig:
         self.chroma_range = (64, 192)
         self.texture_bins = 2
         self.texture_max = 48.0
-        self.shadow_tolerance = 0.7
+        self.shadow_tolerance = 0.75
         self.highlight_tolerance = 0.15
         self.hist_blur_bins = 0.8
         self.chroma_tolerance_bins = 1.0
@@ -142,6 +147,7 @@ class AppearanceFloorSegmenter:
                        int(self.cfg.chroma_bins), int(self.cfg.texture_bins))
         self._model = None          # normalised histogram (likelihood per bin), flat
         self._threshold = 0.0       # likelihood a pixel needs to count as floor
+        self._darkest = 0.0         # lightness (8-bit Lab L) below which nothing is floor
         self._disagree_frames = 0
         self.last_agreement = 0.0   # share of the reference region accepted (for logs/tests)
 
@@ -193,6 +199,11 @@ class AppearanceFloorSegmenter:
         peak = float(hist.max())
         return (hist / peak).ravel() if peak > 0 else hist.ravel()
 
+    def _darkest_floor(self, ref_light):
+        """The darkest lightness a shadow leaves on the floor the reference pixels show."""
+        tol = float(min(0.9, max(0.0, self.cfg.shadow_tolerance)))
+        return (1.0 - tol) * float(np.median(ref_light)) if ref_light.size else 0.0
+
     def _threshold_for(self, model, ref_index):
         """Likelihood that accepts `sensitivity` of the reference pixels under model."""
         lik = model[ref_index]
@@ -220,6 +231,7 @@ class AppearanceFloorSegmenter:
             candidate = self._histogram(light[ref].ravel(), a_bin[ref].ravel(), b_bin[ref].ravel(),
                                         t_bin[ref].ravel())
             threshold = self._threshold_for(candidate, ref_index)
+            self._darkest = self._darkest_floor(light[ref])
             result = self._classify(candidate, threshold, index, full_size, fresh=True)
             if result.reason:
                 return result
@@ -257,6 +269,7 @@ class AppearanceFloorSegmenter:
             model = (1.0 - rate) * self._model + rate * fresh
             self._model = model / float(model.max())
             self._threshold = self._threshold_for(self._model, ref_index[accepted])
+        self._darkest = self._darkest_floor(light[ref].ravel()[accepted])
         return self._classify(self._model, self._threshold, index, full_size, fresh=False)
 
     def _floor_beyond_a_band(self, index, full_size):
@@ -318,7 +331,8 @@ class AppearanceFloorSegmenter:
         return (fill[1:-1, 1:-1] == 2).astype(np.uint8)
 
     def _classify(self, model, threshold, index, full_size, fresh):
-        candidate = (model[index] >= threshold).astype(np.uint8)
+        candidate = ((model[index] >= threshold)
+                     & (self._lab[:, :, 0] >= self._darkest)).astype(np.uint8)
         score = self._grow(candidate).astype(np.float32)
         if self.geometry is not None:
             score = floor_columns(score.astype(np.uint8), self._lab, self.geometry,
