@@ -19,6 +19,17 @@ import numpy as np
 PLANE_TOL_PX = 1.5
 
 
+def segmenter_for(world, **overrides):
+    """An appearance segmenter that knows the world's camera mount (as the node's params do)."""
+    from segnet.appearance import AppearanceConfig, AppearanceFloorSegmenter
+
+    cam = world.camera
+    kw = dict(camera_height_m=cam["height_m"], camera_tilt_deg=cam["tilt_deg"],
+              camera_hfov_deg=cam["hfov_deg"])
+    kw.update(overrides)
+    return AppearanceFloorSegmenter(AppearanceConfig(**kw))
+
+
 def iou(pred, truth, valid=None):
     pred = pred.astype(bool)
     truth = truth.astype(bool)

@@ -16,20 +16,10 @@ import pytest
 
 from jetbot_control_node import rosmaster_protocol as rp
 from jetbot_control_node.drivers import STOP, Command, MotorSides, RosmasterDriver, SerialLRDriver
-from morbot_common.testing import terminate_group
+from morbot_common.testing import terminate_group, wait_for
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FAKE_BOARD = os.path.join(ROOT, "src", "jetbot_control_node", "test", "fake_rosmaster_board.py")
-
-
-def wait_for(predicate, timeout_s, step_s=0.02):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(step_s)
-    return predicate()
 
 
 class Board(object):

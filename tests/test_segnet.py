@@ -21,15 +21,6 @@ def _segment_steady(segmenter, frame, n=3):
     return result
 
 
-def _segmenter_for(world, **overrides):
-    """An appearance segmenter that knows the world's camera mount (as the node's params do)."""
-    cam = world.camera
-    kw = dict(camera_height_m=cam["height_m"], camera_tilt_deg=cam["tilt_deg"],
-              camera_hfov_deg=cam["hfov_deg"])
-    kw.update(overrides)
-    return AppearanceFloorSegmenter(AppearanceConfig(**kw))
-
-
 def _inside(mask, centroid):
     x, y = int(round(centroid[0])), int(round(centroid[1]))
     return 0 <= y < mask.shape[0] and 0 <= x < mask.shape[1] and bool(mask[y, x])
@@ -106,7 +97,7 @@ def test_sim_frames_floor_iou_above_0_8_and_centroid_on_the_floor(name, world):
     for pose in poses:
         frame = renderer.render(pose)
         truth = seg_fixtures.sim_floor_truth(world, renderer, pose)
-        result = _segment_steady(_segmenter_for(world), frame)
+        result = _segment_steady(seg_fixtures.segmenter_for(world), frame)
         score = seg_fixtures.iou(result.floor_full(), truth)
         scores.append(score)
         assert result.centroid_px is not None, "no floor found at pose %s" % (pose,)
@@ -123,7 +114,7 @@ def test_the_centroid_moves_left_when_the_floor_ahead_is_to_the_left():
     renderer = Renderer(world)
     xs = []
     for yaw_deg in (25, 0, -25):
-        result = _segment_steady(_segmenter_for(world),
+        result = _segment_steady(seg_fixtures.segmenter_for(world),
                                  renderer.render((0.6, 0.0, math.radians(yaw_deg))))
         xs.append(result.centroid_px[0])
     assert xs[0] > 320 + 20 and xs[2] < 320 - 20 and xs[0] > xs[1] > xs[2], xs
@@ -137,7 +128,7 @@ def test_a_wall_right_in_front_gives_no_floor():
     renderer = Renderer(world)
     # The east wall is at x = 2.5 m; at x = 2.4 m the camera (5 cm ahead of the robot's centre)
     # is 5 cm from it and sees only wall (the robot's 0.09 m radius still clears it).
-    segmenter = _segmenter_for(world)
+    segmenter = seg_fixtures.segmenter_for(world)
     frame = renderer.render((2.4, 0.0, 0.0))
     result = _segment_steady(segmenter, frame)
     assert result.centroid_px is None and result.floor_fraction == 0.0
@@ -150,7 +141,7 @@ def test_a_wall_that_appears_after_floor_is_not_learned_as_floor():
 
     world = load_world("empty_room")
     renderer = Renderer(world)
-    segmenter = _segmenter_for(world, relearn_after_frames=5)
+    segmenter = seg_fixtures.segmenter_for(world, relearn_after_frames=5)
     for _ in range(5):
         assert segmenter.segment(renderer.render((0.0, 0.0, 0.0))).centroid_px is not None
     wall = renderer.render((2.4, 0.0, 0.0))
@@ -183,7 +174,7 @@ def test_a_camera_looking_only_at_floor_is_right_with_its_geometry_and_refused_w
         AppearanceConfig(use_geometry=False, max_top_band_floor_frac=1.0)), frame)
     assert result.centroid_px is not None
     assert seg_fixtures.iou(result.floor_full(), truth) >= 0.95
-    result = _segment_steady(_segmenter_for(world), frame)
+    result = _segment_steady(seg_fixtures.segmenter_for(world), frame)
     assert result.centroid_px is not None
     assert seg_fixtures.iou(result.floor_full(), truth) >= 0.95
 
@@ -201,7 +192,7 @@ def test_the_floor_reaching_into_the_top_band_beside_a_far_wall_is_floor():
     truth = seg_fixtures.sim_floor_truth(world, renderer, pose)
     band = truth[:38]
     assert 0.3 < band.mean() < 0.9
-    result = _segment_steady(_segmenter_for(world), frame)
+    result = _segment_steady(seg_fixtures.segmenter_for(world), frame)
     assert result.centroid_px is not None, result.reason
     assert seg_fixtures.iou(result.floor_full(), truth) >= 0.8
 

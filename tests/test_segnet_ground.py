@@ -14,14 +14,6 @@ from segnet.ground import GroundGeometry
 HARD_WORLDS = ("floor_toned_room", "tape_floor", "sunlit_floor", "shadow_band", "real_room")
 
 
-def _segmenter_for(world, **overrides):
-    cam = world.camera
-    kw = dict(camera_height_m=cam["height_m"], camera_tilt_deg=cam["tilt_deg"],
-              camera_hfov_deg=cam["hfov_deg"])
-    kw.update(overrides)
-    return AppearanceFloorSegmenter(AppearanceConfig(**kw))
-
-
 def test_horizon_and_ground_points_match_the_simulators_camera():
     from sim_bot.renderer import PinholeCamera
 
@@ -52,7 +44,7 @@ def test_the_floor_of_a_hard_room_is_found_with_iou_095_and_its_far_end_measured
         frame = renderer.render(pose)
         truth = seg_fixtures.sim_floor_truth(world, renderer, pose)
         result = None
-        seg = _segmenter_for(world)
+        seg = seg_fixtures.segmenter_for(world)
         for _ in range(3):
             result = seg.segment(frame)
         score = seg_fixtures.iou(result.floor_full(), truth)
@@ -83,7 +75,7 @@ def test_the_floor_toned_wall_defeats_appearance_alone():
     frame = Renderer(world).render((-1.9, 0.0, 0.0))
     seg = AppearanceFloorSegmenter(AppearanceConfig(use_geometry=False))
     assert all(seg.segment(frame).centroid_px is None for _ in range(3))
-    seg = _segmenter_for(world)
+    seg = seg_fixtures.segmenter_for(world)
     assert all(seg.segment(frame).centroid_px is not None for _ in range(3))
 
 
@@ -101,7 +93,7 @@ def test_a_lava_gap_is_not_bridged_but_tape_is():
     for width_m, bridged in ((0.04, True), (0.3, False)):
         w = world(width_m, [40, 70, 210])
         frame = Renderer(w).render((-2.0, 0.0, 0.0))
-        seg = _segmenter_for(w)
+        seg = seg_fixtures.segmenter_for(w)
         for _ in range(3):
             result = seg.segment(frame)
         beyond = 0.6 + 0.1 + width_m           # m ahead of the lens, beyond the band
@@ -119,7 +111,7 @@ def test_driving_over_tape_the_floor_stays_found_while_the_tape_is_under_the_cam
 
     world = load_world("real_room")
     renderer = Renderer(world)
-    seg = _segmenter_for(world)
+    seg = seg_fixtures.segmenter_for(world)
     agreements = []
     for x in np.arange(-1.66, -1.45, 0.02):
         pose = (float(x), 0.0, 0.0)

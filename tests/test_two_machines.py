@@ -40,6 +40,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "benchmarks"))
 sys.path.insert(0, os.path.join(REPO, "src", "workshop", "test"))
 import benchlib  # noqa: E402
+from morbot_common.testing import wait_for  # noqa: E402
 
 ROBOT_IP, LAPTOP_IP = "10.213.7.1", "10.213.7.2"
 TAG = str(os.getpid())
@@ -171,14 +172,11 @@ def machines():
         m.close()
 
 
-def wait_for(predicate, timeout_s, period_s=0.2):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(period_s)
-    return predicate()
+def topic_findings(m, topic, *args, checks=("topic",)):
+    """The laptop's net_check findings about topic once its publisher is seen (<= 20 s), of the
+    given checks."""
+    return wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic", topic, *args)[0]
+                             if f["check"] in checks and "no publisher" not in f["text"]], 20.0, 0.5)
 
 
 def heading_and_distance(state):
@@ -206,7 +204,7 @@ def latencies_ms(dets, cmds, t0, t1):
 
 def test_1_follow_the_leader_across_the_link_and_stop_when_it_is_cut(machines):
     m = machines
-    first_det = wait_for(lambda: [d for d in m.records("det") if d["boxes"]], 90.0)
+    first_det = wait_for(lambda: [d for d in m.records("det") if d["boxes"]], 90.0, 0.2)
     assert first_det, "no detection with a box from the laptop within 90 s (logs in %s)" % m.logs
     t_first = first_det[0]["t"]
     start_h, start_d = heading_and_distance(m.records("state")[0]["s"])   # where it started
@@ -348,9 +346,7 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
     trap_env.pop("ROS_IP")
     m.run_in(ROBOT_NS, ["rostopic", "pub", "-r", "5", "/trap", "std_msgs/String", "hello"],
              trap_env, "trap_publisher.log")
-    findings = wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic",
-                                                        "trap", "--timeout", "1")[0]
-                                 if f["check"] == "topic" and "no publisher" not in f["text"]], 20.0, 0.5)
+    findings = topic_findings(m, "trap", "--timeout", "1")
     assert findings and findings[0]["level"] == "fail", findings
     assert "ROS_IP trap" in findings[0]["text"] and "export ROS_IP" in findings[0]["fix"]
 
@@ -359,9 +355,7 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
     named_env.pop("ROS_IP")
     m.run_in(ROBOT_NS, ["rostopic", "pub", "-r", "5", "/named", "std_msgs/String", "hello"],
              named_env, "named_publisher.log")
-    findings = wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic",
-                                                        "named", "--timeout", "1")[0]
-                                 if f["check"] == "topic" and "no publisher" not in f["text"]], 20.0, 0.5)
+    findings = topic_findings(m, "named", "--timeout", "1")
     assert findings and findings[0]["level"] == "fail", findings
     assert "which does not resolve here" in findings[0]["text"] and "ROS_IP trap" in findings[0]["text"]
 
@@ -370,10 +364,7 @@ def test_2_net_check_on_the_laptop_finds_the_classroom_faults(machines):
         m.run_in(ROBOT_NS, ["faketime", "-f", "+3s", "rostopic", "pub", "-r", "10", "/ahead",
                             "geometry_msgs/PointStamped", "{header: {stamp: now}}", "-s"],
                  m.robot_env, "ahead_publisher.log")
-        findings = wait_for(lambda: [f for f in m.net_check(m.laptop_env, "--no-clock", "--topic",
-                                                            "ahead")[0]
-                                     if f["check"] in ("topic", "clock")
-                                     and "no publisher" not in f["text"]], 20.0, 0.5)
+        findings = topic_findings(m, "ahead", checks=("topic", "clock"))
         assert findings and findings[0]["level"] == "fail" and findings[0]["check"] == "clock", findings
         assert "clock is 3.0 s ahead" in findings[0]["text"]
 

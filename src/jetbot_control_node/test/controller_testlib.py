@@ -10,6 +10,8 @@ import rospy
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Log
 
+from morbot_common.testing import wait_for as _wait_for
+
 
 def twist(vx=0.0, vy=0.0, wz=0.0):
     msg = Twist()
@@ -18,13 +20,8 @@ def twist(vx=0.0, vy=0.0, wz=0.0):
 
 
 def wait_for(predicate, timeout_s, step_s=0.01):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        value = predicate()
-        if value:
-            return value
-        time.sleep(step_s)
-    return predicate()
+    """morbot_common.testing.wait_for that also ends when rospy shuts down."""
+    return _wait_for(predicate, timeout_s, step_s, stop=rospy.is_shutdown)
 
 
 class CmdVelPublisher(object):

@@ -19,6 +19,7 @@ import skimage.data
 from sensor_msgs.msg import Image
 
 from morbot_common.image_codec import array_to_image, image_to_bgr
+from morbot_common.testing import wait_for
 from posenet.msg import Pose2DArray
 
 # Hand labels of the astronaut's face in the 512x512 photo (see tests/test_pose_photos.py).
@@ -50,9 +51,7 @@ class PosenetPhotoTest(unittest.TestCase):
         cls.infos = []
         cls.overlays = []
         rospy.Subscriber("/pose_estimations/info", Pose2DArray, cls._on_info, queue_size=20)
-        deadline = time.time() + 60.0
-        while cls.pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.1)
+        wait_for(lambda: cls.pub.get_num_connections() > 0, 60.0, 0.1)
 
     @classmethod
     def _on_info(cls, msg):

@@ -10,6 +10,7 @@ import rostest
 from sensor_msgs.msg import Image, PointCloud
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.testing import wait_for
 
 
 def floor_frame():
@@ -36,9 +37,7 @@ class SegnetBadInputTest(unittest.TestCase):
             rospy.Subscriber("/segnet_estimations/" + topic, Image, cls._on_image, callback_args=topic,
                              queue_size=5, buff_size=2 ** 24)
         cls.pub = rospy.Publisher("/camera/image_raw", Image, queue_size=1)
-        deadline = time.monotonic() + 20
-        while cls.pub.get_num_connections() == 0 and time.monotonic() < deadline:
-            time.sleep(0.1)
+        wait_for(lambda: cls.pub.get_num_connections() > 0, 20, 0.1)
 
     @classmethod
     def _on_cloud(cls, msg):

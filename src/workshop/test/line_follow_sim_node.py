@@ -26,11 +26,7 @@ import rostest
 from sim_bot.renderer import PinholeCamera
 from sim_bot.world import load_world
 
-from line_follow_testlib import GroundTruth, LapCounter, artifacts_dir, rms, save_plot, write_csv
-
-
-def stopped(s):
-    return abs(s["v"]) < 1e-6 and abs(s["wz"]) < 1e-6
+from line_follow_testlib import GroundTruth, LapCounter, artifacts_dir, rms, save_plot, stopped, write_csv
 
 
 class LineFollowSim(unittest.TestCase):

@@ -11,6 +11,11 @@ from std_msgs.msg import String
 from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the line_follow test nodes)
 
 
+def stopped(state):
+    """True when a /sim_bot/state row (GroundTruth.states) shows the robot standing still."""
+    return abs(state["v"]) < 1e-6 and abs(state["wz"]) < 1e-6
+
+
 class GroundTruth:
     """Records /sim_bot/state (sim_bot's ground truth) and /cmd_vel; ns: the robot's namespace
     ("/r2"), empty: the root."""

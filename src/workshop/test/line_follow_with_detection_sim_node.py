@@ -30,11 +30,8 @@ from vision_msgs.msg import Detection2DArray
 
 from sim_bot.world import load_world
 
-from line_follow_testlib import GroundTruth, artifacts_dir, polyline_arclength, rms, save_plot, write_csv
-
-
-def stopped(s):
-    return abs(s["v"]) < 1e-6 and abs(s["wz"]) < 1e-6
+from line_follow_testlib import (GroundTruth, artifacts_dir, polyline_arclength, rms, save_plot, stopped,
+                                 write_csv)
 
 
 class LineFollowWithDetectionSim(unittest.TestCase):

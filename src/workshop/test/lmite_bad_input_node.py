@@ -15,6 +15,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Pose2D, Twist
 
+from morbot_common.testing import wait_for
 from posenet.msg import Pose2DArray
 
 
@@ -42,9 +43,7 @@ class FaceControlBadInputTest(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.cmds = []
         rospy.Subscriber("/cmd_vel", Twist, cls.on_cmd, queue_size=100)
-        deadline = time.time() + 30
-        while cls.pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.05)
+        wait_for(lambda: cls.pub.get_num_connections() > 0, 30, 0.05)
 
     @classmethod
     def on_cmd(cls, msg):

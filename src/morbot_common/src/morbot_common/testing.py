@@ -60,6 +60,21 @@ def terminate_group(proc, wait_s=5.0):
     proc.poll()
 
 
+def wait_for(predicate, timeout_s, step_s=0.02, stop=None):
+    """Polls predicate() every step_s until it returns something truthy or timeout_s passes.
+
+    Returns that value, or predicate()'s last answer at the deadline (falsy). stop: an optional
+    callable (e.g. rospy.is_shutdown) that ends the wait early.
+    """
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and not (stop and stop()):
+        value = predicate()
+        if value:
+            return value
+        time.sleep(step_s)
+    return predicate()
+
+
 def free_port():
     """A TCP port on 127.0.0.1 that is free now (the OS picks it)."""
     with socket.socket() as s:
