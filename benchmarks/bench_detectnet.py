@@ -26,8 +26,8 @@ import time
 import cv2
 import numpy as np
 
-from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, spawn,
-                      start_roscore)
+from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, publish_paced,
+                      spawn, start_roscore)
 
 GOAL_OVERHEAD = 1.15
 GOAL_FPS = 20.0
@@ -121,17 +121,8 @@ def bench_node(seconds, bare_s):
         def publish_for(duration_s, rate_hz):
             del ages[:]
             people[0] = 0
-            sent = 0
-            t_start = time.time()
-            next_t = t_start
-            while time.time() - t_start < duration_s:
-                m = frames[sent % len(frames)]
-                m.header.stamp = rospy.get_rostime()
-                pub.publish(m)
-                sent += 1
-                next_t += 1.0 / rate_hz
-                time.sleep(max(0.0, next_t - time.time()))
-            elapsed = time.time() - t_start
+            sent, elapsed = publish_paced(pub, lambda i: frames[i % len(frames)], rate_hz, duration_s,
+                                          rospy.get_rostime)
             time.sleep(1.0)
             return sent, elapsed, list(ages)
 

@@ -24,8 +24,8 @@ import time
 
 import numpy as np
 
-from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, spawn,
-                      start_roscore)
+from benchlib import (grace_hopper_frame, kill_group, percentile, private_ros_env, publish_paced,
+                      spawn, start_roscore)
 
 GOAL_RATIO = 0.1
 GOAL_CODEC_MS = 5.0
@@ -132,16 +132,9 @@ def bench_detectnet(seconds, quality, frames):
                 pub.publish(m)      # the node answers once its model is loaded
                 time.sleep(0.2)
             del ages[:]
-            sent, t_start = 0, time.time()
-            next_t = t_start
-            while time.time() - t_start < seconds:
-                m = make(frames[sent % len(frames)])   # encoded live, as a camera does
-                m.header.stamp = rospy.Time.now()
-                pub.publish(m)
-                sent += 1
-                next_t += 1.0 / RATE_HZ
-                time.sleep(max(0.0, next_t - time.time()))
-            elapsed = time.time() - t_start
+            # encoded live, as a camera does
+            sent, elapsed = publish_paced(pub, lambda i: make(frames[i % len(frames)]), RATE_HZ, seconds,
+                                          rospy.Time.now)
             time.sleep(0.5)
             got = list(ages)
             out[transport] = (len(got) / elapsed, sent / elapsed,

@@ -53,6 +53,21 @@ def start_roscore(procs, env, port, timeout_s=20.0, log_path=None):
     return rosgraph.is_master_online()
 
 
+def publish_paced(pub, make_msg, rate_hz, seconds, stamp):
+    """Publishes make_msg(i) (i = 0, 1, ...) on pub at rate_hz for seconds, each stamped with
+    stamp() just before it goes out, as a camera does. Returns (messages sent, seconds taken)."""
+    sent, t_start = 0, time.time()
+    next_t = t_start
+    while time.time() - t_start < seconds:
+        m = make_msg(sent)
+        m.header.stamp = stamp()
+        pub.publish(m)
+        sent += 1
+        next_t += 1.0 / rate_hz
+        time.sleep(max(0.0, next_t - time.time()))
+    return sent, time.time() - t_start
+
+
 def percentile(values, q):
     """q-th percentile (0-100) with linear interpolation between samples (numpy's default)."""
     return float(np.percentile(values, q))
