@@ -155,10 +155,41 @@ def test_up_close_the_robot_holds_still_facing_the_person_instead_of_backing_off
     # the box spans the whole width: its centre means nothing, hold still
     cmd = law.update([Candidate(1, 0.9, 300.0, 240.0, 640.0, 480.0)], 1.1)
     assert (cmd.linear_x, cmd.angular_z) == (0.0, 0.0)
-    # just below the hold size the original law still backs off
-    cmd = law.update([Candidate(1, 0.9, 320.0, 240.0, 500.0, 500.0)], 1.2)
+    # just below the hold size (and clear of the top and bottom edges) the law still backs off
+    cmd = law.update([Candidate(1, 0.9, 320.0, 240.0, 560.0, 440.0)], 1.2)
     assert cmd.linear_x == pytest.approx(-0.0009 * (500.0 - 256.0)) and cmd.reason is StopReason.DRIVING
     # off: the original law
     law = FollowLeaderLaw(target_id=1, hold_size_fraction=0.0)
     law.set_image_size(640, 480)
     assert law.update([Candidate(1, 0.9, 320.0, 240.0, 600.0, 600.0)], 1.0).linear_x < 0
+
+
+def test_a_box_cut_by_the_top_or_bottom_edge_holds_still_facing_the_person():
+    """Up close a low camera loses the head first: the box is cut by the frame and its size
+    understates the person's, so it must not drive the robot forward (nor back)."""
+    law = FollowLeaderLaw(target_id=1, linear_gain=0.02)
+    law.set_image_size(W, H)
+    # a seated person 2 m away: head at the top edge, box 150 x 200 px (smaller than the desired
+    # 256 px), 60 px left of centre -> hold, still turning left towards them
+    cut = law.update([person(cx=260, size_x=150, size_y=200, cy=104)], 1.0)
+    assert cut.reason is StopReason.HOLDING and cut.linear_x == 0.0
+    assert cut.angular_z == pytest.approx(0.0005 * 60.0)
+    # the same box 20 px lower, whole in view: the normal law drives towards them
+    whole = law.update([person(cx=260, size_x=150, size_y=200, cy=124)], 1.1)
+    assert whole.reason is StopReason.DRIVING
+    assert whole.linear_x == pytest.approx(min(0.5, 0.02 * (256 - 175)))
+    assert whole.angular_z == pytest.approx(cut.angular_z)
+    # a standing person too close: cut at the top, bigger than desired -> hold, no backing off
+    big = law.update([person(cx=380, size_x=360, size_y=340, cy=172)], 1.2)
+    assert (big.reason, big.linear_x) == (StopReason.HOLDING, 0.0)
+    assert big.angular_z == pytest.approx(-0.0005 * 60.0)
+    # cut at the bottom edge (a camera looking down at someone close) holds too
+    low = law.update([person(cx=320, size_x=150, size_y=200, cy=380)], 1.3)
+    assert (low.reason, low.linear_x) == (StopReason.HOLDING, 0.0)
+    # within the margin (2 % of the height, 9.6 px) counts as cut, beyond it does not
+    assert law.is_cut_by_frame(person(cx=320, size_x=150, size_y=200, cy=109))
+    assert not law.is_cut_by_frame(person(cx=320, size_x=150, size_y=200, cy=111))
+    # hold_size_fraction 0: the original law, which drives on towards the cut box
+    off = FollowLeaderLaw(target_id=1, linear_gain=0.02, hold_size_fraction=0.0)
+    off.set_image_size(W, H)
+    assert off.update([person(cx=260, size_x=150, size_y=200, cy=104)], 1.0).linear_x > 0

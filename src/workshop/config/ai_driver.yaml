@@ -20,4 +20,4 @@ watchdog_period_s: 0.1        # s between checks for a silent detector (zero Twi
 cmd_vel_topic: cmd_vel        # output (relative: /cmd_vel at the root namespace)
 detections_topic: detections/info
 image_size_topic: image_size
-hold_size_fraction: 0.8        # box this big (fraction of the width, 2x desired): person up close -> hold still facing them (0 = off)
+hold_size_fraction: 0.8        # box this big (fraction of the width, 2x desired), or cut by the top/bottom edge: person up close -> hold still facing them (0 = off)

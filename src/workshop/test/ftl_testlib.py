@@ -4,6 +4,8 @@ import json
 import math
 import threading
 
+import numpy as np
+
 import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
@@ -18,6 +20,68 @@ from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the ftl t
 # measured to that point.
 CAMERAMAN_BODY_OFFSET_WIDTHS = (256.0 - 165.0) / 512.0
 CAMERAMAN_BILLBOARD_WIDTH_M = 1.6   # square photo, 1.6 m tall in the room_person worlds
+
+
+# Where the person is in each photo, hand-labelled on a 16 px grid (the photos are 512 x 512):
+# (row, leftmost column, rightmost column) at rows from the top of the head down, linear in
+# between. Up close the camera sees only the lower rows (the cameraman's coat hem at 0.7 m, whose
+# centre is 90 px left of the whole person's; the astronaut's torso, half hidden by the helmet
+# she holds), so the robot should face the centre of the rows it can see.
+PERSON_ROWS_PX = {
+    "cameraman": [(62, 170, 250), (128, 64, 330), (240, 0, 330), (256, 0, 280), (296, 0, 275),
+                  (312, 0, 210), (336, 0, 180), (368, 0, 155), (400, 0, 150), (512, 0, 150)],
+    "astronaut": [(15, 153, 303), (150, 113, 307), (210, 40, 360), (336, 20, 362), (352, 20, 313),
+                  (400, 20, 285), (512, 20, 280)],
+}
+PHOTO_SIZE_PX = 512
+
+
+class PersonView:
+    """What the robot's camera sees of a world's person billboard (sim_bot's camera model).
+
+    world: a sim_bot.world.World; target: one of its targets (a photo of PERSON_ROWS_PX)."""
+
+    def __init__(self, world, target):
+        cam = world.camera
+        self.height_m = float(cam["height_m"])
+        self.forward_m = float(cam["forward_m"])
+        self.half_hfov_deg = float(cam["hfov_deg"]) / 2.0
+        focal_px = (cam["width_px"] / 2.0) / math.tan(math.radians(self.half_hfov_deg))
+        half_vfov_deg = math.degrees(math.atan((cam["height_px"] / 2.0) / focal_px))
+        self.lowest_ray_deg = -float(cam["tilt_deg"]) - half_vfov_deg
+        self.highest_ray_deg = -float(cam["tilt_deg"]) + half_vfov_deg
+        self.rows = PERSON_ROWS_PX[target.photo if target.photo != "camera" else "cameraman"]
+        self.top_m = target.elevation_m + target.height_m
+        self.photo_height_m = target.height_m
+        self.photo_width_m = target.width_m if target.width_m is not None else target.height_m
+
+    def visible_body_offset_m(self, robot, target):
+        """How far (m) the centre of the person's visible rows is left of the billboard's centre,
+        seen from the robot; None when none of their rows is in the camera's vertical view."""
+        cx = robot["x"] + self.forward_m * math.cos(robot["yaw"])
+        cy = robot["y"] + self.forward_m * math.sin(robot["yaw"])
+        dist = max(1e-3, math.hypot(target["x"] - cx, target["y"] - cy))
+        low_m = self.height_m + dist * math.tan(math.radians(self.lowest_ray_deg))
+        high_m = self.height_m + dist * math.tan(math.radians(self.highest_ray_deg))
+        px_per_m = PHOTO_SIZE_PX / self.photo_height_m
+        first_row = max((self.top_m - high_m) * px_per_m, self.rows[0][0])
+        last_row = min((self.top_m - low_m) * px_per_m, self.rows[-1][0])
+        if first_row >= last_row:
+            return None
+        rows = np.append(np.arange(first_row, last_row, 1.0), last_row)
+        table = np.array(self.rows, dtype=float)
+        left = np.interp(rows, table[:, 0], table[:, 1]).min()
+        right = np.interp(rows, table[:, 0], table[:, 2]).max()
+        centre_px = (left + right) / 2.0
+        return (PHOTO_SIZE_PX / 2.0 - centre_px) / PHOTO_SIZE_PX * self.photo_width_m
+
+    def track(self, robot, target):
+        """(distance_m between centres, heading error deg to the visible part's centre, in view):
+        in view when some of the person's rows are in the vertical view and that centre lies
+        within the horizontal field of view."""
+        offset = self.visible_body_offset_m(robot, target)
+        dist, head = geometry(robot, target, offset or 0.0)
+        return dist, head, offset is not None and abs(head) <= self.half_hfov_deg
 
 
 def wrap_deg(angle_deg):

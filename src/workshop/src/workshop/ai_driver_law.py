@@ -23,6 +23,13 @@ Fixed against the original workshop script (which kept the same interface):
     the person fills the frame) the robot holds still facing them (linear.x = 0, angular.z
     centring them) instead of backing off and losing them; when the box spans the whole width
     (>= 0.95 of it) its centre says nothing about where they are, so angular.z is 0 too.
+  - a box cut by the top or bottom edge of the frame (within EDGE_MARGIN_FRACTION of the
+    height) shows only part of the person: they are up close too. Its size is then smaller than
+    theirs and says nothing about the distance, so the robot holds still facing them (as for a
+    big box) instead of driving on until they are too close to be seen at all, or backing off
+    along a turning path. From a camera 10 cm above the floor the head leaves the frame first:
+    a standing adult's at about 2 m, a seated person's while their box is still smaller than
+    the desired size.
 
     law = FollowLeaderLaw(target_id=1)
     law.set_image_size(640, 480)
@@ -45,6 +52,11 @@ Command = collections.namedtuple("Command", "linear_x angular_z target reason de
 ORIGINAL_ANGULAR_GAIN = 0.0005   # per px of horizontal error
 ORIGINAL_LINEAR_GAIN = 0.0009    # per px of box-size error
 ORIGINAL_DESIRED_SIZE_FRACTION = 0.4
+
+# A box edge this close to the top or bottom of the frame (fraction of the image height) counts
+# as cut by the frame: 0.02 of 480 px is 9.6 px (detector boxes of a person whose head is just in
+# view stay ~20 px below the top edge).
+EDGE_MARGIN_FRACTION = 0.02
 
 
 def candidates_from_msg(msg):
@@ -106,8 +118,9 @@ class FollowLeaderLaw:
     reacquire_radius_px: a candidate within this distance of the last target's centre keeps being
     followed; farther ones count as a different target (then the largest box wins).
     memory_s: how long the last target's position is remembered for that choice.
-    hold_size_fraction: a box this big ((size_x + size_y) / 2 as a fraction of the image width)
-    means the person is up close: hold still facing them (<= 0: off, the original law).
+    hold_size_fraction: a box this big ((size_x + size_y) / 2 as a fraction of the image width),
+    or one cut by the top or bottom edge of the frame, means the person is up close: hold still
+    facing them (<= 0: off, the original law).
     """
 
     def __init__(self, target_id=1, angular_gain=ORIGINAL_ANGULAR_GAIN, linear_gain=ORIGINAL_LINEAR_GAIN,
@@ -169,11 +182,26 @@ class FollowLeaderLaw:
             return Command(0.0, 0.0, None, StopReason.NO_TARGET, "class %d" % self.target_id)
         self._last_target, self._last_target_s = target, now_s
         linear, angular = self.control(target)
-        if self.is_up_close(target):
+        big, cut = self.is_up_close(target), self.is_cut_by_frame(target)
+        if big or cut:
             width = float(self.image_width_px)
             angular = 0.0 if target.size_x_px >= 0.95 * width else angular
-            return Command(0.0, angular, target, StopReason.HOLDING, "the person is up close")
+            detail = ("the person is up close" if big else
+                      "the person is up close (cut by the frame's edge)")
+            return Command(0.0, angular, target, StopReason.HOLDING, detail)
         return Command(linear, angular, target, StopReason.DRIVING, "")
+
+    def is_cut_by_frame(self, target):
+        """True when the target's box reaches the top or bottom edge of the image (within
+        EDGE_MARGIN_FRACTION of the height): only part of the person is in view. Off, as the
+        big-box hold, with hold_size_fraction <= 0."""
+        height = float(self.image_height_px)
+        if self.hold_size_fraction <= 0 or height <= 0:
+            return False
+        margin = EDGE_MARGIN_FRACTION * height
+        top = target.center_y_px - target.size_y_px / 2.0
+        bottom = target.center_y_px + target.size_y_px / 2.0
+        return top <= margin or bottom >= height - margin
 
     def is_up_close(self, target):
         """True when the target's box is at least hold_size_fraction of the image width."""
