@@ -193,3 +193,15 @@ def test_a_box_cut_by_the_top_or_bottom_edge_holds_still_facing_the_person():
     off = FollowLeaderLaw(target_id=1, linear_gain=0.02, hold_size_fraction=0.0)
     off.set_image_size(W, H)
     assert off.update([person(cx=260, size_x=150, size_y=200, cy=104)], 1.0).linear_x > 0
+
+
+def test_hold_when_cut_off_drives_on_towards_a_cut_box_but_keeps_the_big_box_hold():
+    """A camera that cuts heads at the following distance: with hold_when_cut false the cut box
+    is followed by its size again (the robot approaches), and a box twice the desired size still
+    holds."""
+    law = FollowLeaderLaw(target_id=1, linear_gain=0.02, hold_when_cut=False)
+    law.set_image_size(W, H)
+    cut = law.update([person(cx=260, size_x=150, size_y=200, cy=104)], 1.0)
+    assert cut.reason is StopReason.DRIVING and cut.linear_x == pytest.approx(min(0.5, 0.02 * (256 - 175)))
+    big = law.update([person(cx=320, size_x=560, size_y=480, cy=240)], 1.1)
+    assert (big.reason, big.linear_x) == (StopReason.HOLDING, 0.0)

@@ -21,3 +21,4 @@ cmd_vel_topic: cmd_vel        # output (relative: /cmd_vel at the root namespace
 detections_topic: detections/info
 image_size_topic: image_size
 hold_size_fraction: 0.8        # box this big (fraction of the width, 2x desired), or cut by the top/bottom edge: person up close -> hold still facing them (0 = off)
+hold_when_cut: true            # a box cut by the top/bottom edge counts as up close (false: only hold_size_fraction; for a camera that cuts heads at the following distance)

@@ -121,14 +121,17 @@ class FollowLeaderLaw:
     hold_size_fraction: a box this big ((size_x + size_y) / 2 as a fraction of the image width),
     or one cut by the top or bottom edge of the frame, means the person is up close: hold still
     facing them (<= 0: off, the original law).
+    hold_when_cut: False leaves out the cut-box rule (a camera that cuts heads off at the
+    following distance would otherwise hold too far away); the big-box hold stays.
     """
 
     def __init__(self, target_id=1, angular_gain=ORIGINAL_ANGULAR_GAIN, linear_gain=ORIGINAL_LINEAR_GAIN,
                  desired_size_fraction=ORIGINAL_DESIRED_SIZE_FRACTION, max_linear=0.5, max_angular=0.5,
                  max_reverse=0.3, min_score=0.0, stale_timeout_s=1.0, reacquire_radius_px=120.0,
-                 memory_s=1.0, hold_size_fraction=0.8):
+                 memory_s=1.0, hold_size_fraction=0.8, hold_when_cut=True):
         self.target_id = int(target_id)
         self.hold_size_fraction = float(hold_size_fraction)
+        self.hold_when_cut = bool(hold_when_cut)
         self.angular_gain = float(angular_gain)
         self.linear_gain = float(linear_gain)
         self.desired_size_fraction = float(desired_size_fraction)
@@ -196,7 +199,7 @@ class FollowLeaderLaw:
         EDGE_MARGIN_FRACTION of the height): only part of the person is in view. Off, as the
         big-box hold, with hold_size_fraction <= 0."""
         height = float(self.image_height_px)
-        if self.hold_size_fraction <= 0 or height <= 0:
+        if not self.hold_when_cut or self.hold_size_fraction <= 0 or height <= 0:
             return False
         margin = EDGE_MARGIN_FRACTION * height
         top = target.center_y_px - target.size_y_px / 2.0
