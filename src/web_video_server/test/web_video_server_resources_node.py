@@ -22,6 +22,7 @@ import rostest
 from sensor_msgs.msg import Image
 
 from morbot_common.image_codec import array_to_image
+from morbot_common.testing import wait_for_web_video_port
 
 PKG = "web_video_server"
 TOPICS = ["/wvs_leak/t%d" % i for i in range(16)]
@@ -53,10 +54,7 @@ class TestResources(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_web_video_server_resources")
-        deadline = time.time() + 30.0
-        while not rospy.has_param("/web_video_server/bound_port") and time.time() < deadline:
-            time.sleep(0.1)
-        cls.port = rospy.get_param("/web_video_server/bound_port")
+        cls.port = wait_for_web_video_port(30.0)
         api = rosnode.get_api_uri(rosgraph.Master("/test"), "/web_video_server")
         cls.pid = xmlrpc.client.ServerProxy(api).getPid("/test")[2]
         cls.pubs = [rospy.Publisher(t, Image, queue_size=1) for t in TOPICS]

@@ -33,7 +33,7 @@ from std_msgs.msg import Int32MultiArray
 from vision_msgs.msg import Detection2DArray
 
 from morbot_common.image_codec import array_to_image
-from morbot_common.testing import artifacts_dir
+from morbot_common.testing import artifacts_dir, wait_for_web_video_port
 from tune_testlib import person_detection
 
 PKG = "workshop"
@@ -136,10 +136,7 @@ class TestTunePage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_tune_page")
-        deadline = time.time() + 60.0
-        while not rospy.has_param("/web_video_server/bound_port") and time.time() < deadline:
-            time.sleep(0.1)
-        cls.base = "http://127.0.0.1:%d" % rospy.get_param("/web_video_server/bound_port")
+        cls.base = "http://127.0.0.1:%d" % wait_for_web_video_port(60.0)
         cls.cmds = []
         rospy.Subscriber("/cmd_vel", Twist, lambda m: cls.cmds.append((time.time(), m.angular.z)), queue_size=50)
         cls.size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)

@@ -1,9 +1,11 @@
-"""Helpers the tests of several packages share (ROS-free).
+"""Helpers the tests of several packages share (importable without ROS).
 
 artifacts_dir(name): where a test writes figures, plots and logs for a human to read.
 quadrant_pattern(w, h): a BGR test image whose orientation and colour order can be checked.
 terminate_group(proc): stop a helper process started with start_new_session=True.
 free_port(): a TCP port on 127.0.0.1 that is free now.
+wait_for_web_video_port(timeout_s): the port a web_video_server started by the test's launch
+    file listens on (needs a running rospy node; rospy is imported only when it is called).
 """
 import os
 import signal
@@ -65,3 +67,23 @@ def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+WEB_VIDEO_PORT_PARAM = "/web_video_server/bound_port"
+
+
+def wait_for_web_video_port(timeout_s=30.0, param=WEB_VIDEO_PORT_PARAM):
+    """The TCP port web_video_server listens on, waiting up to timeout_s for it.
+
+    Launched with port 0 the server binds a port the OS picks and then sets the parameter
+    `param` to it, so the parameter appearing means the server accepts connections. Call it from
+    an initialised rospy node. Raises RuntimeError naming the parameter when it has not appeared
+    by the deadline (the server did not start, or started under another name)."""
+    import rospy  # here: the rest of this module is used by tests without ROS
+
+    deadline = time.monotonic() + timeout_s
+    while not rospy.has_param(param):
+        if time.monotonic() >= deadline or rospy.is_shutdown():
+            raise RuntimeError("no %s after %.0f s: web_video_server did not come up" % (param, timeout_s))
+        time.sleep(0.1)
+    return int(rospy.get_param(param))
