@@ -12,7 +12,6 @@ the topic is unsubscribed once nobody watches.
 """
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -33,7 +32,7 @@ import rostest
 from sensor_msgs.msg import CompressedImage, Image
 
 from morbot_common.image_codec import array_to_image
-from morbot_common.testing import artifacts_dir, quadrant_pattern
+from morbot_common.testing import artifacts_dir, quadrant_pattern, terminate_group, wait_for_web_video_port
 
 PKG = "web_video_server"
 W, H = 320, 240
@@ -48,18 +47,34 @@ def near(pixel, colour, tol=20):
 
 
 class Publisher:
-    def __init__(self, topic, frame, rate_hz):
-        self.pub = rospy.Publisher(topic, Image, queue_size=1)
+    """Publishes `frame` on `topic` at rate_hz from its own thread until stop(): as a
+    sensor_msgs/Image, or with jpeg_quality as its JPEG in a sensor_msgs/CompressedImage (an
+    image_transport companion topic; the bytes are kept in .data)."""
+
+    def __init__(self, topic, frame, rate_hz, jpeg_quality=None):
         self.frame, self.period_s = frame, 1.0 / rate_hz
+        self.data = None
+        if jpeg_quality is not None:
+            ok, buf = cv2.imencode(".jpg", frame, [int(cv2.IMWRITE_JPEG_QUALITY), jpeg_quality])
+            assert ok, "cv2 could not encode the test frame"
+            self.data = buf.tobytes()
+        self.pub = rospy.Publisher(topic, Image if self.data is None else CompressedImage, queue_size=1)
         self.first_publish_s = None
         self.count = 0
         self.stop_event = threading.Event()
         self.thread = threading.Thread(target=self._run, daemon=True)
         self.thread.start()
 
+    def _message(self):
+        if self.data is None:
+            return array_to_image(self.frame, stamp=rospy.Time.now(), frame_id="test")
+        msg = CompressedImage(format="bgr8; jpeg compressed bgr8", data=self.data)
+        msg.header.stamp = rospy.Time.now()
+        return msg
+
     def _run(self):
         while not self.stop_event.is_set() and not rospy.is_shutdown():
-            msg = array_to_image(self.frame, stamp=rospy.Time.now(), frame_id="test")
+            msg = self._message()
             if self.first_publish_s is None:
                 self.first_publish_s = time.time()
             self.pub.publish(msg)
@@ -72,42 +87,17 @@ class Publisher:
         self.pub.unregister()
 
 
-class CompressedPublisher(Publisher):
-    """The image_transport companion topic: JPEG (quality 90) of a fixed frame."""
-
-    def __init__(self, topic, frame, rate_hz):
-        ok, buf = cv2.imencode(".jpg", frame, [int(cv2.IMWRITE_JPEG_QUALITY), 90])
-        self.data = buf.tobytes()
-        self.pub = rospy.Publisher(topic, CompressedImage, queue_size=1)
-        self.period_s = 1.0 / rate_hz
-        self.first_publish_s = None
-        self.count = 0
-        self.stop_event = threading.Event()
-        self.thread = threading.Thread(target=self._run, daemon=True)
-        self.thread.start()
-
-    def _run(self):
-        while not self.stop_event.is_set() and not rospy.is_shutdown():
-            msg = CompressedImage(format="bgr8; jpeg compressed bgr8", data=self.data)
-            msg.header.stamp = rospy.Time.now()
-            self.pub.publish(msg)
-            self.stop_event.wait(self.period_s)
-
-
 class TestWebVideoServer(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_web_video_server")
-        deadline = time.time() + 30.0
-        while not rospy.has_param("/web_video_server/bound_port") and time.time() < deadline:
-            time.sleep(0.1)
-        cls.port = rospy.get_param("/web_video_server/bound_port")
+        cls.port = wait_for_web_video_port(30.0)
         cls.base = "http://127.0.0.1:%d" % cls.port
         cls.pattern_pub = Publisher("/wvs_test/pattern", quadrant_pattern(W, H), 15.0)
         mask = np.zeros((H, W), np.uint8)
         mask[:, W // 2:] = 255
         cls.mask_pub = Publisher("/wvs_test/mask", mask, 5.0)
-        cls.jpeg_pub = CompressedPublisher("/wvs_test/pattern/compressed", quadrant_pattern(W, H), 15.0)
+        cls.jpeg_pub = Publisher("/wvs_test/pattern/compressed", quadrant_pattern(W, H), 15.0, jpeg_quality=90)
         time.sleep(1.0)  # let the master list the topics
 
     @classmethod
@@ -194,12 +184,7 @@ class TestWebVideoServer(unittest.TestCase):
         except subprocess.TimeoutExpired:
             pass
         finally:
-            for sig in (signal.SIGTERM, signal.SIGKILL):
-                try:
-                    os.killpg(proc.pid, sig)
-                except ProcessLookupError:
-                    break
-                time.sleep(0.5)
+            terminate_group(proc, 2.0)  # chromium's helper processes too
             shutil.rmtree(profile, ignore_errors=True)
         self.assertTrue(os.path.exists(shot), "chromium wrote no screenshot")
         return cv2.imread(shot)
