@@ -85,3 +85,45 @@ def test_a_symmetric_widening_around_a_steady_centre_counts():
     det.reset()
     jumpy = [i for i, (w, c) in enumerate(frames) if det.update(i / FPS, w, 200.0, c + (60 if i % 16 < 8 else 0))]
     assert jumpy == []  # the box jumps 60 px sideways each phase: not arms
+
+
+def one_sided_flips(det, n=3, cx=300.0, w=280.0, h=360.0, grow_right=190.0):
+    """A person close up whose box the detector now and then stretches to the right only (it takes
+    in what stands beside them), n times 0.6 s in 1.2 s: left edge still, centre shifting less
+    than max_shift_fraction x the width. Returns the frame indices where a gesture fired."""
+    frames = [(cx, w)] * 12
+    for _ in range(n):
+        frames += [(cx + grow_right / 2.0, w + grow_right)] * 7 + [(cx, w)] * 7
+    return [i for i, (c, width) in enumerate(frames) if det.update(i / FPS, width, h, c)]
+
+
+def test_a_box_that_grows_on_one_side_only_is_not_a_gesture():
+    # Seen in the simulator while following: close up, the person's box flipped between
+    # ~280 px (the person) and ~480 px wide with its left edge in place; without the edge check
+    # that counted as three oscillations and deactivated the robot.
+    assert one_sided_flips(GestureDetector()) == []
+    assert one_sided_flips(GestureDetector(min_edge_balance=-1e9)) != []  # the check is what stops it
+
+
+def test_the_gesture_counts_while_the_person_drifts_slowly_in_the_picture():
+    # Arms out and in around a centre drifting 2 px a frame (a slow walk, a small turn).
+    det = GestureDetector()
+    frames = [(70.0, 0.0)] * 12
+    for _ in range(3):
+        frames += [(120.0, 0.0)] * 8 + [(70.0, 0.0)] * 8
+    fired = [i for i, (w, _) in enumerate(frames) if det.update(i / FPS, w, 200.0, 300.0 + 2.0 * i)]
+    assert fired == [52]
+
+
+def test_recorded_close_up_flips_do_not_count():
+    # The target's boxes (centre x, width, height in px) of 0.8 s of a simulator run, the robot
+    # 0.6 m behind the person: the width flips between the person and the person with what is
+    # beside them. Fed three times in a row (2.4 s, inside the 6 s window).
+    recorded = [(281, 421, 346), (296, 443, 348), (284, 435, 350), (308, 493, 352), (266, 392, 355),
+                (192, 277, 356), (295, 486, 361), (288, 460, 359), (260, 356, 362), (345, 500, 360),
+                (349, 492, 363), (223, 275, 356)]
+    for balance, expect_fire in ((0.3, False), (-1e9, True)):
+        # max_shift_fraction out of the way: the edge rule alone
+        det = GestureDetector(min_edge_balance=balance, max_shift_fraction=10.0)
+        fired = [i for i, (c, w, h) in enumerate(recorded * 3) if det.update(i * 0.07, w, h, c)]
+        assert bool(fired) == expect_fire, (balance, fired)

@@ -54,7 +54,8 @@ class FollowMeVisionNode(object):
                 narrow_ratio=get_param("~gesture_narrow_ratio", 1.10, float, 1.0),
                 max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1),
                 max_height_change=get_param("~gesture_max_height_change", 0.2, float, 0.0),
-                max_shift_fraction=get_param("~gesture_max_shift_fraction", 0.35, float, 0.0)),
+                max_shift_fraction=get_param("~gesture_max_shift_fraction", 0.35, float, 0.0),
+                min_edge_balance=get_param("~gesture_min_edge_balance", 0.3, float, 0.0, 1.0)),
             rules_kw=dict(
                 backward_bottom_px=get_param("~backward_bottom_px", 465.0, float),
                 stop_bottom_px=get_param("~stop_bottom_px", 450.0, float),

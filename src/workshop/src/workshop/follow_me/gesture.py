@@ -12,6 +12,14 @@ one oscillation = narrow -> wide -> narrow, the wide phase lasting at most max_w
 Arms change the width only: when the box height changes by more than max_height_change between
 two frames (the person is being occluded, cut by the frame, walking out of a crop) or its centre
 jumps by more than max_shift_fraction of its width, the count starts again.
+Arms also move both sides of the box: out together, in together. When the width changes by more
+than edge_check_fraction between two frames, the side that moved less must have moved at least
+min_edge_balance of the mean of the two moves, the same way; otherwise the count starts again.
+A box that grows or shrinks on one side only is the detector taking in, or leaving out,
+something beside the person (close up, a box that flips between the person alone and the person
+with what stands next to them would otherwise count as the gesture and stop the robot). This
+also means the gesture is read while the person stands still in the picture, not while the
+robot turns towards them.
 """
 import collections
 
@@ -21,7 +29,7 @@ class GestureDetector(object):
 
     def __init__(self, cycles=3, window_s=6.0, widen_ratio=1.25, narrow_ratio=1.10,
                  max_wide_s=3.0, reference_percentile=20.0, min_samples=4, max_height_change=0.2,
-                 max_shift_fraction=0.35):
+                 max_shift_fraction=0.35, min_edge_balance=0.3, edge_check_fraction=0.1):
         if not 1.0 < narrow_ratio < widen_ratio:
             raise ValueError("need 1 < narrow_ratio < widen_ratio")
         self.cycles = int(cycles)
@@ -33,6 +41,8 @@ class GestureDetector(object):
         self.min_samples = int(min_samples)
         self.max_height_change = float(max_height_change)
         self.max_shift_fraction = float(max_shift_fraction)
+        self.min_edge_balance = float(min_edge_balance)
+        self.edge_check_fraction = float(edge_check_fraction)
         self.reset()
 
     def reset(self):
@@ -51,6 +61,18 @@ class GestureDetector(object):
         k = int(round(self.reference_percentile / 100.0 * (len(values) - 1)))
         return values[k]
 
+    def _both_sides_moved(self, last, cx_px, width_px):
+        """False when the width changed by more than edge_check_fraction since the last frame
+        with one side of the box (nearly) still or moving the other way."""
+        if cx_px is None or last[0] is None:
+            return True
+        dw = width_px - last[1]
+        if abs(dw) <= self.edge_check_fraction * last[1]:
+            return True
+        # each side's move is |dw|/2 -+ |d centre|: the slower one, as a share of the mean
+        balance = 1.0 - 2.0 * abs(cx_px - last[0]) / abs(dw)
+        return balance >= self.min_edge_balance
+
     def update(self, t_s, width_px, height_px, cx_px=None):
         """Feed the box of one frame (cx_px: its centre, optional). True when this frame
         completes the gesture."""
@@ -60,7 +82,9 @@ class GestureDetector(object):
         if last is not None:
             height_change = abs(height_px - last[2]) / last[2]
             shift = abs(cx_px - last[0]) if cx_px is not None and last[0] is not None else 0.0
-            if height_change > self.max_height_change or shift > self.max_shift_fraction * min(width_px, last[1]):
+            if (height_change > self.max_height_change
+                    or shift > self.max_shift_fraction * min(width_px, last[1])
+                    or not self._both_sides_moved(last, cx_px, width_px)):
                 self.reset()
                 self._last_box = (cx_px, width_px, height_px)
                 return False
