@@ -102,6 +102,25 @@ class FollowMeSim(lib.CleanupOnFailedSetUp):
         # the detector sees the person before anything starts
         lib.wait_status(self.vision_status, lambda s: s.get("people", 0) >= 1, 60.0)
         t_act = time.monotonic()
+        try:
+            self._follow_and_check(t_act)
+        except AssertionError:
+            # what each node did, so that a failure explains itself in the test output
+            print("follow-me timeline from the %s (also in %s):" % (self.activation, self.art), flush=True)
+            print("\n".join(self._timeline(t_act)), flush=True)
+            raise
+        self._timeline(t_act)
+
+    def _timeline(self, t_act):
+        lines = lib.status_timeline(self.vision_status, self.follower_status, t_act)
+        with open(os.path.join(self.art, "timeline.txt"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        with open(os.path.join(self.art, "vision_status.jsonl"), "w") as f:
+            for t, msg in self.vision_status.since(t_act):  # every frame, for replaying it
+                f.write('{"t": %.3f, "status": %s}\n' % (t - t_act, msg.data))
+        return lines
+
+    def _follow_and_check(self, t_act):
         if self.activation == "mqtt":
             self.mqtt.send("activate")
         else:

@@ -6,6 +6,7 @@ and stopped by pid; mosquitto is the real broker on a free 127.0.0.1 port.
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import threading
@@ -240,3 +241,41 @@ class MqttTester(object):
 
     def stop(self):
         self.link.stop()
+
+
+def _no_numbers(text):
+    return re.sub(r"-?[0-9]+(\.[0-9]+)?", "#", text)
+
+
+def status_timeline(vision, follower, t0, max_lines=300):
+    """What the two follow-me nodes did since t0, as lines "  +12.34 s vision ..." / "follower
+    ...": one per change of the vision side's state, target or commands (a status without
+    commands only when the state or target changed) and per change of the follower's state or
+    reason (its numbers left out). vision, follower: Recorders of /follow_me_vision/status and
+    /autonomous_follower/status."""
+    events = []
+    last = None
+    for t, msg in vision.since(t0):
+        s = json.loads(msg.data)
+        cmds = " ".join(n if a is None else "%s:%s" % (n, a) for n, a in s.get("commands", []))
+        key = (s.get("state"), s.get("target_id"), _no_numbers(cmds))
+        if key != last and (cmds or last is None or key[:2] != last[:2]):
+            box = s.get("target_box")
+            events.append((t, "vision   %-9s target %-4s people %d  cmd [%s]  box %s" % (
+                s.get("state"), s.get("target_id"), s.get("people", 0), cmds,
+                "-" if box is None else "cx %.0f w %.0f h %.0f" % (box[0], box[2], box[3]))))
+            last = key
+    last = None
+    for t, msg in follower.since(t0):
+        s = json.loads(msg.data)
+        key = (s.get("state"), _no_numbers(s.get("reason", "")))
+        if key != last:
+            events.append((t, "follower %-9s vx %.2f vy %.2f wz %.2f  %s" % (
+                s.get("state"), s.get("vx_mps", 0.0), s.get("vy_mps", 0.0), s.get("wz_rad_s", 0.0),
+                s.get("reason", ""))))
+            last = key
+    events.sort(key=lambda e: e[0])
+    lines = ["%+8.2f s %s" % (t - t0, text) for t, text in events]
+    if len(lines) > max_lines:
+        lines = lines[:max_lines // 2] + ["... %d lines left out ..." % (len(lines) - max_lines)] + lines[-max_lines // 2:]
+    return lines
