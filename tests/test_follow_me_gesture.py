@@ -88,12 +88,14 @@ def test_a_symmetric_widening_around_a_steady_centre_counts():
 
 
 def one_sided_flips(det, n=3, cx=300.0, w=280.0, h=360.0, grow_right=190.0):
-    """A person close up whose box the detector now and then stretches to the right only (it takes
-    in what stands beside them), n times 0.6 s in 1.2 s: left edge still, centre shifting less
-    than max_shift_fraction x the width. Returns the frame indices where a gesture fired."""
+    """A person close up whose box the detector flips, frame by frame, between the person and the
+    person with what stands on their right (left edge still, the centre shifting less than
+    max_shift_fraction x the width): n bursts of flips, each followed by the person alone for
+    0.6 s. Returns the frame indices where a gesture fired."""
+    wide = (cx + grow_right / 2.0, w + grow_right)
     frames = [(cx, w)] * 12
     for _ in range(n):
-        frames += [(cx + grow_right / 2.0, w + grow_right)] * 7 + [(cx, w)] * 7
+        frames += [wide, wide, (cx, w), wide, (cx, w), wide, wide] + [(cx, w)] * 7
     return [i for i, (c, width) in enumerate(frames) if det.update(i / FPS, width, h, c)]
 
 
@@ -113,6 +115,22 @@ def test_the_gesture_counts_while_the_person_drifts_slowly_in_the_picture():
         frames += [(120.0, 0.0)] * 8 + [(70.0, 0.0)] * 8
     fired = [i for i, (w, _) in enumerate(frames) if det.update(i / FPS, w, 200.0, 300.0 + 2.0 * i)]
     assert fired == [52]
+
+
+def test_recorded_activation_gestures_still_count():
+    # The person's boxes (centre x, width, height in px; seconds) of a simulator run's activation
+    # gesture: the box widens mostly to the left, in some frames nearly on one side only.
+    recorded = [(0.00, 245, 211, 297), (0.15, 244, 215, 297), (0.18, 240, 225, 297), (0.29, 232, 285, 295),
+                (0.36, 215, 302, 295), (0.44, 208, 327, 293), (0.49, 205, 347, 293), (0.57, 203, 351, 293),
+                (0.63, 204, 346, 294), (0.70, 208, 326, 293), (0.76, 221, 298, 294), (0.97, 240, 221, 298),
+                (1.03, 243, 213, 298), (1.09, 244, 215, 297), (1.47, 240, 225, 297), (1.48, 232, 285, 295),
+                (1.50, 215, 302, 295), (1.55, 205, 347, 293), (1.70, 203, 351, 293), (1.71, 204, 346, 294),
+                (1.82, 208, 326, 293), (1.99, 240, 221, 298), (2.05, 243, 213, 298), (2.15, 244, 215, 297),
+                (2.21, 240, 225, 297), (2.56, 205, 347, 293), (2.60, 203, 351, 293), (2.65, 204, 346, 294),
+                (2.69, 208, 326, 293), (2.80, 221, 298, 294), (2.96, 240, 221, 298), (3.06, 243, 213, 298)]
+    det = GestureDetector()
+    fired = [t for t, c, w, h in recorded if det.update(t, w, h, c)]
+    assert fired == [2.96]
 
 
 def test_recorded_close_up_flips_do_not_count():

@@ -22,7 +22,7 @@ gesture_narrow_ratio: 1.10       # back below this: arms closed
 gesture_max_wide_s: 3.0          # a longer wide phase is not part of the gesture
 gesture_max_height_change: 0.2   # box height changing more than this between frames (occlusion, crop): count restarts
 gesture_max_shift_fraction: 0.35 # box centre jumping more than this x its width between frames: count restarts
-gesture_min_edge_balance: 0.3    # width changing on one side of the box only (something beside the person): count restarts
+gesture_min_edge_balance: 0.2    # width changing on one side of the box only (something beside the person): frame left out
 gesture_edge_margin_px: 3.0      # boxes cut by the left/right frame edge are not used for the gesture
 
 # commands from the target's box (src/workshop/docs/follow_me.md)

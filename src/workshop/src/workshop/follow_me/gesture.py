@@ -14,12 +14,13 @@ two frames (the person is being occluded, cut by the frame, walking out of a cro
 jumps by more than max_shift_fraction of its width, the count starts again.
 Arms also move both sides of the box: out together, in together. When the width changes by more
 than edge_check_fraction between two frames, the side that moved less must have moved at least
-min_edge_balance of the mean of the two moves, the same way; otherwise the count starts again.
+min_edge_balance of the mean of the two moves, the same way; otherwise that frame is left out,
+and the next ones are compared with the last frame counted.
 A box that grows or shrinks on one side only is the detector taking in, or leaving out,
-something beside the person (close up, a box that flips between the person alone and the person
-with what stands next to them would otherwise count as the gesture and stop the robot). This
-also means the gesture is read while the person stands still in the picture, not while the
-robot turns towards them.
+something beside the person: close up, a box that flips between the person alone and the person
+with what stands next to them would otherwise count as the gesture and stop the robot. Left out,
+such a flip neither starts nor ends a wide phase. Leaving out (rather than starting the count
+again) keeps a real gesture whose two sides move unevenly in a frame or two.
 """
 import collections
 
@@ -29,7 +30,7 @@ class GestureDetector(object):
 
     def __init__(self, cycles=3, window_s=6.0, widen_ratio=1.25, narrow_ratio=1.10,
                  max_wide_s=3.0, reference_percentile=20.0, min_samples=4, max_height_change=0.2,
-                 max_shift_fraction=0.35, min_edge_balance=0.3, edge_check_fraction=0.1):
+                 max_shift_fraction=0.35, min_edge_balance=0.2, edge_check_fraction=0.1):
         if not 1.0 < narrow_ratio < widen_ratio:
             raise ValueError("need 1 < narrow_ratio < widen_ratio")
         self.cycles = int(cycles)
@@ -50,6 +51,8 @@ class GestureDetector(object):
         self._wide_since_s = None  # time the current wide phase began, None when narrow
         self._cycle_times_s = collections.deque()
         self._last_box = None  # (cx_px, w_px, h_px) of the previous frame
+        self._accepted_box = None  # ... of the latest frame fed to the count
+        self._left_out_since_s = None  # first of the frames left out since then
 
     @property
     def cycle_count(self):
@@ -62,7 +65,7 @@ class GestureDetector(object):
         return values[k]
 
     def _both_sides_moved(self, last, cx_px, width_px):
-        """False when the width changed by more than edge_check_fraction since the last frame
+        """False when the width changed by more than edge_check_fraction since `last` (cx, w, h)
         with one side of the box (nearly) still or moving the other way."""
         if cx_px is None or last[0] is None:
             return True
@@ -82,12 +85,20 @@ class GestureDetector(object):
         if last is not None:
             height_change = abs(height_px - last[2]) / last[2]
             shift = abs(cx_px - last[0]) if cx_px is not None and last[0] is not None else 0.0
-            if (height_change > self.max_height_change
-                    or shift > self.max_shift_fraction * min(width_px, last[1])
-                    or not self._both_sides_moved(last, cx_px, width_px)):
+            if height_change > self.max_height_change or shift > self.max_shift_fraction * min(width_px, last[1]):
                 self.reset()
-                self._last_box = (cx_px, width_px, height_px)
+                self._last_box = self._accepted_box = (cx_px, width_px, height_px)
                 return False
+        if self._accepted_box is not None and not self._both_sides_moved(self._accepted_box, cx_px, width_px):
+            # not arms: left out, and later frames are compared with the last one fed, until
+            # the box has stayed like this for max_wide_s (then the count starts again from it)
+            if self._left_out_since_s is None:
+                self._left_out_since_s = t_s
+            elif t_s - self._left_out_since_s > self.max_wide_s:
+                self.reset()
+                self._last_box = self._accepted_box = (cx_px, width_px, height_px)
+            return False
+        self._accepted_box, self._left_out_since_s = (cx_px, width_px, height_px), None
         aspect = float(width_px) / float(height_px)
         self._samples.append((t_s, aspect))
         while self._samples and self._samples[0][0] < t_s - self.window_s:
