@@ -55,7 +55,7 @@ class FollowMeVisionNode(object):
                 max_wide_s=get_param("~gesture_max_wide_s", 3.0, float, 0.1),
                 max_height_change=get_param("~gesture_max_height_change", 0.2, float, 0.0),
                 max_shift_fraction=get_param("~gesture_max_shift_fraction", 0.35, float, 0.0),
-                min_edge_balance=get_param("~gesture_min_edge_balance", 0.3, float, 0.0, 1.0)),
+                min_edge_balance=get_param("~gesture_min_edge_balance", 0.2, float, 0.0, 1.0)),
             rules_kw=dict(
                 backward_bottom_px=get_param("~backward_bottom_px", 465.0, float),
                 stop_bottom_px=get_param("~stop_bottom_px", 450.0, float),
@@ -198,13 +198,19 @@ class FollowMeVisionNode(object):
     def _publish_status(self, res=None):
         tb = res.target_box if res is not None else None
         with self.lock:
-            people = sum(1 for t in self.vision.tracker.tracks.values() if t.matched)
+            seen = [t for t in self.vision.tracker.tracks.values() if t.matched]
+            # each person in view: id, box and the arm oscillations counted so far
+            tracks = [[t.track_id, round(t.box.cx_px), round(t.box.cy_px), round(t.box.w_px),
+                       round(t.box.h_px), self.vision.gestures[t.track_id].cycle_count
+                       if t.track_id in self.vision.gestures else 0] for t in seen]
+            people = len(seen)
             state, target_id = self.vision.state, self.vision.target_id
         self.status_pub.publish(String(data=json.dumps({
             "state": state, "target_id": target_id,
             "commands": [[n, a] for n, a in res.commands] if res is not None else [],
             "target_box": None if tb is None else [tb.cx_px, tb.cy_px, tb.w_px, tb.h_px],
             "people": people,
+            "tracks": tracks,
             "collision_p": round(res.collision_p, 3) if res is not None else 0.0,
             "switch_p": round(res.switch_p, 3) if res is not None else 0.0,
             "sent": self.sent,

@@ -249,21 +249,22 @@ def _no_numbers(text):
 
 def status_timeline(vision, follower, t0, max_lines=300):
     """What the two follow-me nodes did since t0, as lines "  +12.34 s vision ..." / "follower
-    ...": one per change of the vision side's state, target or commands (a status without
-    commands only when the state or target changed) and per change of the follower's state or
-    reason (its numbers left out). vision, follower: Recorders of /follow_me_vision/status and
+    ...": one per change of the vision side's state, target, commands or arm oscillations
+    counted (a status without commands only when one of the others changed) and per change of
+    the follower's state or reason (its numbers left out). vision, follower: Recorders of /follow_me_vision/status and
     /autonomous_follower/status."""
     events = []
     last = None
     for t, msg in vision.since(t0):
         s = json.loads(msg.data)
         cmds = " ".join(n if a is None else "%s:%s" % (n, a) for n, a in s.get("commands", []))
-        key = (s.get("state"), s.get("target_id"), _no_numbers(cmds))
-        if key != last and (cmds or last is None or key[:2] != last[:2]):
+        cycles = max([tr[5] for tr in s.get("tracks", [])] or [0])
+        key = (s.get("state"), s.get("target_id"), _no_numbers(cmds), cycles)
+        if key != last and (cmds or last is None or key[:2] != last[:2] or key[3] != last[3]):
             box = s.get("target_box")
-            events.append((t, "vision   %-9s target %-4s people %d  cmd [%s]  box %s" % (
+            events.append((t, "vision   %-9s target %-4s people %d  cmd [%s]  box %s  gesture %d" % (
                 s.get("state"), s.get("target_id"), s.get("people", 0), cmds,
-                "-" if box is None else "cx %.0f w %.0f h %.0f" % (box[0], box[2], box[3]))))
+                "-" if box is None else "cx %.0f w %.0f h %.0f" % (box[0], box[2], box[3]), cycles)))
             last = key
     last = None
     for t, msg in follower.since(t0):
