@@ -12,6 +12,15 @@ one oscillation = narrow -> wide -> narrow, the wide phase lasting at most max_w
 Arms change the width only: when the box height changes by more than max_height_change between
 two frames (the person is being occluded, cut by the frame, walking out of a crop) or its centre
 jumps by more than max_shift_fraction of its width, the count starts again.
+Arms also move both sides of the box: out together, in together. When the width changes by more
+than edge_check_fraction between two frames, the side that moved less must have moved at least
+min_edge_balance of the mean of the two moves, the same way; otherwise that frame is left out,
+and the next ones are compared with the last frame counted.
+A box that grows or shrinks on one side only is the detector taking in, or leaving out,
+something beside the person: close up, a box that flips between the person alone and the person
+with what stands next to them would otherwise count as the gesture and stop the robot. Left out,
+such a flip neither starts nor ends a wide phase. Leaving out (rather than starting the count
+again) keeps a real gesture whose two sides move unevenly in a frame or two.
 """
 import collections
 
@@ -21,7 +30,7 @@ class GestureDetector(object):
 
     def __init__(self, cycles=3, window_s=6.0, widen_ratio=1.25, narrow_ratio=1.10,
                  max_wide_s=3.0, reference_percentile=20.0, min_samples=4, max_height_change=0.2,
-                 max_shift_fraction=0.35):
+                 max_shift_fraction=0.35, min_edge_balance=0.2, edge_check_fraction=0.1):
         if not 1.0 < narrow_ratio < widen_ratio:
             raise ValueError("need 1 < narrow_ratio < widen_ratio")
         self.cycles = int(cycles)
@@ -33,6 +42,8 @@ class GestureDetector(object):
         self.min_samples = int(min_samples)
         self.max_height_change = float(max_height_change)
         self.max_shift_fraction = float(max_shift_fraction)
+        self.min_edge_balance = float(min_edge_balance)
+        self.edge_check_fraction = float(edge_check_fraction)
         self.reset()
 
     def reset(self):
@@ -40,6 +51,8 @@ class GestureDetector(object):
         self._wide_since_s = None  # time the current wide phase began, None when narrow
         self._cycle_times_s = collections.deque()
         self._last_box = None  # (cx_px, w_px, h_px) of the previous frame
+        self._accepted_box = None  # ... of the latest frame fed to the count
+        self._left_out_since_s = None  # first of the frames left out since then
 
     @property
     def cycle_count(self):
@@ -50,6 +63,18 @@ class GestureDetector(object):
         values = sorted(a for _, a in self._samples)
         k = int(round(self.reference_percentile / 100.0 * (len(values) - 1)))
         return values[k]
+
+    def _both_sides_moved(self, last, cx_px, width_px):
+        """False when the width changed by more than edge_check_fraction since `last` (cx, w, h)
+        with one side of the box (nearly) still or moving the other way."""
+        if cx_px is None or last[0] is None:
+            return True
+        dw = width_px - last[1]
+        if abs(dw) <= self.edge_check_fraction * last[1]:
+            return True
+        # each side's move is |dw|/2 -+ |d centre|: the slower one, as a share of the mean
+        balance = 1.0 - 2.0 * abs(cx_px - last[0]) / abs(dw)
+        return balance >= self.min_edge_balance
 
     def update(self, t_s, width_px, height_px, cx_px=None):
         """Feed the box of one frame (cx_px: its centre, optional). True when this frame
@@ -62,8 +87,18 @@ class GestureDetector(object):
             shift = abs(cx_px - last[0]) if cx_px is not None and last[0] is not None else 0.0
             if height_change > self.max_height_change or shift > self.max_shift_fraction * min(width_px, last[1]):
                 self.reset()
-                self._last_box = (cx_px, width_px, height_px)
+                self._last_box = self._accepted_box = (cx_px, width_px, height_px)
                 return False
+        if self._accepted_box is not None and not self._both_sides_moved(self._accepted_box, cx_px, width_px):
+            # not arms: left out, and later frames are compared with the last one fed, until
+            # the box has stayed like this for max_wide_s (then the count starts again from it)
+            if self._left_out_since_s is None:
+                self._left_out_since_s = t_s
+            elif t_s - self._left_out_since_s > self.max_wide_s:
+                self.reset()
+                self._last_box = self._accepted_box = (cx_px, width_px, height_px)
+            return False
+        self._accepted_box, self._left_out_since_s = (cx_px, width_px, height_px), None
         aspect = float(width_px) / float(height_px)
         self._samples.append((t_s, aspect))
         while self._samples and self._samples[0][0] < t_s - self.window_s:
