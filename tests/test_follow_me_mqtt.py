@@ -262,3 +262,31 @@ def test_the_drop_monitor_reports_each_increase_of_the_brokers_count_once():
     now[0] = 13.0
     mon.update(5)              # the broker restarted: its count starts again
     assert len(lines) == 2 and "dropped 5 messages" in lines[1]
+
+
+def test_a_nodes_two_links_take_commands_and_emergency_stops_on_separate_connections(broker):
+    """MqttLink.control_and_estop_from_params, as both follow-me nodes build their links."""
+    params = {"~mqtt_port": broker.port}
+
+    def get_param(name, default, kind, minimum=None, maximum=None):
+        return kind(params.get(name, default))
+
+    commands, stops = Inbox(), Inbox()
+    control, estop = MqttLink.control_and_estop_from_params(get_param, "node", commands, stops)
+    pub = MqttLink(port=broker.port, client_id="pub", subscribe=False)
+    assert (control.topic, estop.topic) == (protocol.DEFAULT_TOPIC, protocol.ESTOP_TOPIC)
+    for link in (control, estop, pub):
+        link.start()
+    try:
+        assert control.wait_connected(5.0) and estop.wait_connected(5.0) and pub.wait_connected(5.0)
+        time.sleep(0.2)  # the SUBACKs
+        assert pub.publish(protocol.encode(protocol.LEFT, 10), topic=protocol.DEFAULT_TOPIC)
+        assert commands.wait(3.0) and protocol.decode(commands.items[-1]) == protocol.Command("left", 10)
+        assert pub.publish(protocol.encode(protocol.EMERGENCY_STOP), topic=protocol.ESTOP_TOPIC)
+        assert stops.wait(3.0)
+        assert protocol.decode(stops.items[-1]) == protocol.Command(protocol.EMERGENCY_STOP)
+        time.sleep(0.2)
+        assert len(commands.items) == 1 and len(stops.items) == 1  # each on its own link only
+    finally:
+        for link in (control, estop, pub):
+            link.stop()

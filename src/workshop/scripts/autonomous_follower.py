@@ -92,14 +92,10 @@ class AutonomousFollowerNode(object):
 
         self.intake = CommandIntake.from_params(get_param)
         client_id = get_param("~mqtt_client_id", "autonomous_follower_%d" % os.getpid(), str)
-        self.mqtt = MqttLink.from_params(get_param, client_id, on_message=self._on_mqtt,
-                                         on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
-        # The e-stop path: its own connection, so a flood on robot/control cannot starve it.
-        self.estop_link = MqttLink.from_params(
-            get_param, client_id + "_estop", on_message=self._on_estop,
-            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead,
-            topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
-            qos_param="~mqtt_estop_qos")
+        # The e-stop path has its own connection, so a flood on robot/control cannot starve it.
+        self.mqtt, self.estop_link = MqttLink.control_and_estop_from_params(
+            get_param, client_id, self._on_mqtt, self._on_estop,
+            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
         self.estop_link.start()

@@ -71,13 +71,9 @@ class FollowMeVisionNode(object):
         self.sent = 0
         self.status_pub = rospy.Publisher("~status", String, queue_size=5)
         self.intake = CommandIntake.from_params(get_param)
-        self.mqtt = MqttLink.from_params(get_param, self.client_id, on_message=self._on_mqtt,
-                                         on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
-        self.estop_link = MqttLink.from_params(
-            get_param, self.client_id + "_estop", on_message=self._on_estop,
-            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead,
-            topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
-            qos_param="~mqtt_estop_qos")
+        self.mqtt, self.estop_link = MqttLink.control_and_estop_from_params(
+            get_param, self.client_id, self._on_mqtt, self._on_estop,
+            on_status=self._on_mqtt_status, on_dead=self._on_mqtt_dead)
         rospy.on_shutdown(self._shutdown)
         self.mqtt.start()
         self.estop_link.start()

@@ -81,6 +81,20 @@ class MqttLink(object):
             supervise=True,
             silent_timeout_s=get_param("~mqtt_silent_timeout_s", 5.0, float, 0.5))
 
+    @classmethod
+    def control_and_estop_from_params(cls, get_param, client_id, on_message, on_estop,
+                                      on_status=None, on_dead=None):
+        """The two links of a follow-me node: commands on ~mqtt_topic, and emergency stops on
+        ~mqtt_estop_topic over a connection of their own (client id + "_estop"), so a flood of
+        commands cannot starve a stop. Returns (control_link, estop_link), not started."""
+        control = cls.from_params(get_param, client_id, on_message=on_message, on_status=on_status,
+                                  on_dead=on_dead)
+        estop = cls.from_params(get_param, client_id + "_estop", on_message=on_estop,
+                                on_status=on_status, on_dead=on_dead,
+                                topic_param="~mqtt_estop_topic", default_topic=protocol.ESTOP_TOPIC,
+                                qos_param="~mqtt_estop_qos")
+        return control, estop
+
     def __init__(self, host="127.0.0.1", port=1883, topic="robot/control", client_id="",
                  subscribe=True, on_message=None, on_status=None, username="", password="",
                  tls_ca_file="", tls_cert_file="", tls_key_file="", tls_insecure=False,
