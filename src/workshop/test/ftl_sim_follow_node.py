@@ -18,7 +18,6 @@ $TEST_ARTIFACTS_DIR/ftl/follow_summary.json and a CSV of the trajectory.
 import json
 import os
 import sys
-import time
 import unittest
 
 import rospy
@@ -30,11 +29,7 @@ from ftl_testlib import Recorder, approach_and_hold, artifacts_dir, check_follow
 class FtlSimFollowTest(unittest.TestCase):
     def test_robot_approaches_holds_and_follows_the_walking_person(self):
         rec = Recorder()
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not (rec.states_between(0) and rec.dets_between(0)):
-            time.sleep(0.2)
-        self.assertTrue(rec.states_between(0), "no /sim_bot/state")
-        self.assertTrue(rec.dets_between(0), "no /detections/info")
+        rec.wait_until_live(self)
         summary = approach_and_hold(self, rec)                            # 1. approach and hold
         walk = follow_walk(rec, summary["settled_distance_m"])           # 2. the person walks
         summary.update(walk)

@@ -81,11 +81,7 @@ class FtlSimUpCloseTest(unittest.TestCase):
         view = PersonView(world, person)
         contact_m = MODELS[world.robot].radius_m + person.radius_m
         rec = Recorder()
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not (rec.states_between(0) and rec.dets_between(0)):
-            time.sleep(0.2)
-        self.assertTrue(rec.states_between(0), "no /sim_bot/state")
-        self.assertTrue(rec.dets_between(0), "no /detections/info")
+        rec.wait_until_live(self)
         t_start = rospy.get_time()
         first = Track(view, rec.states_between(0))
         h0, yaw0, xy0 = first.head[0], first.yaw_deg[0], first.xy[0]

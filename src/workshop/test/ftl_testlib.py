@@ -13,7 +13,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from vision_msgs.msg import Detection2DArray
 
-from morbot_common.testing import artifacts_dir  # noqa: F401 (used by the ftl test nodes)
+from morbot_common.testing import artifacts_dir, wait_for  # noqa: F401 (artifacts_dir: used by the ftl test nodes)
 
 # The person in sim_bot's `cameraman` billboard stands left of the photo's centre: in the photo
 # (512 px wide) the hand-labelled person box spans x = 0..330 px (tests/test_detectnet.py), so the
@@ -151,6 +151,13 @@ class Recorder:
     def dets_between(self, t0, t1=float("inf")):
         with self.lock:
             return [d for d in self.dets if t0 <= d[0] <= t1]
+
+    def wait_until_live(self, test, timeout_s=60.0):
+        """Waits for the first ground-truth state and detections (the detector loads its model
+        first); fails test when either never comes."""
+        wait_for(lambda: self.states_between(0) and self.dets_between(0), timeout_s, 0.2)
+        test.assertTrue(self.states_between(0), "no /sim_bot/state")
+        test.assertTrue(self.dets_between(0), "no /detections/info")
 
 
 def track(states):
