@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 import yaml
 
-from benchlib import grace_hopper_frame, kill_group, private_ros_env, spawn, start_roscore
+from benchlib import grace_hopper_frame, kill_group, private_ros_env, publish_paced, spawn, start_roscore
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "src", "workshop", "config", "ai_driver.yaml")
@@ -110,17 +110,7 @@ def run_chain(seconds):
         time.sleep(0.5)
         with lock:
             del dets[:], cmds[:]
-        sent = 0
-        t_start = time.time()
-        next_t = t_start
-        while time.time() - t_start < seconds:
-            m = msgs[sent % len(msgs)]
-            m.header.stamp = rospy.get_rostime()
-            img_pub.publish(m)
-            sent += 1
-            next_t += 1.0 / 30.0
-            time.sleep(max(0.0, next_t - time.time()))
-        elapsed = time.time() - t_start
+        sent, elapsed = publish_paced(img_pub, lambda i: msgs[i % len(msgs)], 30.0, seconds, rospy.get_rostime)
         time.sleep(1.0)
         with lock:
             d_list, c_list = list(dets), list(cmds)

@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 import skimage.data
 
-from benchlib import H, W, kill_group, percentile, private_ros_env, spawn, start_roscore
+from benchlib import H, W, kill_group, percentile, private_ros_env, publish_paced, spawn, start_roscore
 
 GOAL_FPS = 25.0
 GOAL_OVERHEAD = 1.15
@@ -172,17 +172,7 @@ def bench_node(seconds):
         # b) a 30 Hz camera.
         del latencies[:]
         with_face[0] = 0
-        sent = 0
-        t_start = time.time()
-        next_t = t_start
-        while time.time() - t_start < seconds:
-            m = frames[sent % len(frames)]
-            m.header.stamp = rospy.get_rostime()
-            pub.publish(m)
-            sent += 1
-            next_t += 1.0 / 30.0
-            time.sleep(max(0.0, next_t - time.time()))
-        elapsed = time.time() - t_start
+        sent, elapsed = publish_paced(pub, lambda i: frames[i % len(frames)], 30.0, seconds, rospy.get_rostime)
         time.sleep(0.5)
         if not latencies:
             print("node: no /pose_estimations/info received")

@@ -22,8 +22,8 @@ import time
 import cv2
 import numpy as np
 
-from benchlib import (H, W, kill_group, nearest_rank_percentile, private_ros_env, spawn,
-                      start_roscore)
+from benchlib import (H, W, kill_group, nearest_rank_percentile, private_ros_env, publish_paced,
+                      spawn, start_roscore)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CAMERA_FPS = 30.0
@@ -117,18 +117,9 @@ def bench_node(seconds):
             with lock:
                 for k in received:
                     received[k] = 0
-            sent = 0
-            t_start = time.time()
-            next_t = t_start
-            while time.time() < t_start + seconds:
-                msg = frames[(sent // 10) % len(frames)]
-                msg.header.stamp = rospy.get_rostime()
-                pub.publish(msg)
-                sent += 1
-                next_t += 1.0 / 60.0
-                time.sleep(max(0.0, next_t - time.time()))
+            sent, elapsed = publish_paced(pub, lambda i: frames[(i // 10) % len(frames)], 60.0, seconds,
+                                          rospy.get_rostime)
             time.sleep(0.3)
-            elapsed = time.time() - t_start
             with lock:
                 got = dict(received)
             fps = got["clouds"] / elapsed
