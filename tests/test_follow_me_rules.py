@@ -262,13 +262,18 @@ def test_target_last_seen_on_the_right_is_searched_by_turning_right_for_2_s_then
     assert clip.sent[-1] == (protocol.STOP, None) and clip.sent[:len(turning)] == turning
 
 
-def test_the_only_person_reappearing_elsewhere_becomes_the_target_again():
+def target_on_the_right_lost_for_half_a_second():
+    """A clip whose target, last seen on the right (x 600 px), has been missing for 6 frames;
+    returns (clip, that target's id)."""
     clip = Clip()
     clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
     clip.frame([box_with_bottom(600, 400)])
     for _ in range(6):
         clip.frame([])
-    old_id = clip.vision.target_id
+    return clip, clip.vision.target_id
+
+def test_the_only_person_reappearing_elsewhere_becomes_the_target_again():
+    clip, old_id = target_on_the_right_lost_for_half_a_second()
     clip.sent = []
     res = clip.frame([box_with_bottom(250, 400)])  # 350 px away: a new track
     assert res.target_id != old_id and clip.vision.state == FOLLOWING
@@ -277,12 +282,7 @@ def test_the_only_person_reappearing_elsewhere_becomes_the_target_again():
 
 
 def test_nobody_is_guessed_when_two_people_reappear():
-    clip = Clip()
-    clip.vision.on_external_command(protocol.ACTIVATE, 0.0)
-    clip.frame([box_with_bottom(600, 400)])
-    for _ in range(6):
-        clip.frame([])
-    old_id = clip.vision.target_id
+    clip, old_id = target_on_the_right_lost_for_half_a_second()
     res = clip.frame([box_with_bottom(250, 400), box_with_bottom(80, 400)])
     # still the old target, still searching where it was last seen; neither newcomer followed
     assert res.target_id == old_id and res.commands == [(protocol.RIGHT, 20)]
