@@ -31,7 +31,7 @@ from std_msgs.msg import Int32MultiArray
 from std_srvs.srv import Trigger
 from vision_msgs.msg import Detection2DArray
 
-from morbot_common.testing import terminate_group
+from morbot_common.testing import terminate_group, wait_for
 from tune_testlib import person_detection
 
 PKG = "workshop"
@@ -56,10 +56,21 @@ def shipped_values(files):
     return values
 
 
-def start_node(script, name, ns="/", params=None):
+def start_node(script, name, ns="/", params=None, console_path=None):
+    """rosrun of a scenario node; console_path: a file that gets its console output (INFO on
+    stdout, WARN and worse on stderr, unbuffered)."""
     args = ["rosrun", PKG, script, "__name:=" + name, "__ns:=" + ns]
     args += ["_%s:=%s" % (k, v) for k, v in (params or {}).items()]
-    return subprocess.Popen(args, start_new_session=True)
+    if console_path is None:
+        return subprocess.Popen(args, start_new_session=True)
+    with open(console_path, "w") as out:
+        return subprocess.Popen(args, start_new_session=True, stdout=out, stderr=subprocess.STDOUT,
+                                env=dict(os.environ, PYTHONUNBUFFERED="1"))
+
+
+def console_lines(path, text):
+    with open(path) as f:
+        return [line.rstrip() for line in f if text in line]
 
 
 class TestTuneParams(unittest.TestCase):
@@ -86,7 +97,8 @@ class TestTuneParams(unittest.TestCase):
         open(blocker, "w").close()
         for name, (script, _) in SCENARIO_NODES.items():
             folder = os.path.join(blocker, "params") if name == "AI_driver" else os.path.join(cls.tmp, "none")
-            cls.procs.append(start_node(script, name, "/bare", {"params_dir": folder}))
+            cls.procs.append(start_node(script, name, "/bare", {"params_dir": folder},
+                                        os.path.join(cls.tmp, name + ".console")))
         cls.saved_dir = os.path.join(cls.tmp, "saved")
         cls.driver = None
 
@@ -156,10 +168,16 @@ class TestTuneParams(unittest.TestCase):
                 self.assertIn(key, shipped, "%s: %s is declared but not in %s" % (name, key, files))
                 self.assertEqual(config[key], shipped[key], "%s: %s" % (name, key))
             print("%s: %d effective values equal %s" % (name, len(declared), " + ".join(files)))
-        # A quiet start: "waiting for the first input" as INFO, no "stopping" warning.
+        # A quiet start: "waiting for the first input" as INFO, no "stopping" warning. Read from
+        # each node's console: a node's first lines go out on /rosout before any subscriber has
+        # connected to it, and ROS 1 drops them there.
         for name in SCENARIO_NODES:
-            level, line = self.wait_log("/bare/" + name, "waiting for the first input", 0)
-            self.assertEqual(level, Log.INFO, line)
+            path = os.path.join(self.tmp, name + ".console")
+            waiting = wait_for(lambda: console_lines(path, "waiting for the first input"), 10.0, 0.05)
+            self.assertTrue(waiting, "%s never said it waits for its first input" % name)
+            self.assertTrue(waiting[0].startswith("[INFO]"), waiting[0])
+            self.assertEqual([l for l in console_lines(path, "stopping") if not l.startswith("[INFO]")], [],
+                             name)
         with self.log_lock:
             stops = [l for l in self.logs if l[0].startswith("/bare/") and "stopping" in l[2]]
         self.assertEqual(stops, [])
