@@ -178,7 +178,8 @@ class RosmasterControllerTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.board.first_frame(rp.encode_motion(1, 0.5, 0, 0).hex(),
                                                                 t0), 3.0))
         t_term = time.monotonic()
-        os.kill(node_pid("/jetbot_controller"), signal.SIGTERM)
+        type(self).terminated_pid = node_pid("/jetbot_controller")
+        os.kill(self.terminated_pid, signal.SIGTERM)
         lights_off = rp.encode_rgb(0, 0, 0).hex()
         self.assertTrue(wait_for(lambda: self.board.first_frame(lights_off, t_term), 5.0))
         seq = [e["hex"] for e in self.board.frames(t_term)]
@@ -186,8 +187,9 @@ class RosmasterControllerTest(unittest.TestCase):
         self.assertLess(seq.index(STOP_HEX), seq.index(lights_off))
 
     def test_8_kill_9_the_launch_file_respawns_the_controller_and_its_first_frame_is_a_stop(self):
-        # After test 7's SIGTERM the launch file has already started a new controller.
-        pid = wait_for_new_pid("/jetbot_controller", None, 10.0)
+        # After test 7's SIGTERM the launch file starts a new controller. The old one answers on
+        # its XML-RPC port while it shuts down: wait for a pid other than the one terminated.
+        pid = wait_for_new_pid("/jetbot_controller", getattr(self, "terminated_pid", None), 10.0)
         self.assertTrue(pid, "no controller running")
         self.cmd.drive(twist(0.5, 0.0, 0.0))
         t0 = time.monotonic()
