@@ -276,7 +276,7 @@ class AppearanceFloorSegmenter:
         """With the camera geometry: the reference region shows a band across the floor (tape
         right under the camera) when, in the columns, the floor's look resumes within max_gap_m
         of the bottom row. Then that floor is the result (the model is not updated); else None."""
-        candidate = (self._model[index] >= self._threshold)
+        candidate = self._candidates(self._model, self._threshold, index)
         h, w = candidate.shape
         dist = self.geometry.row_distance_m(w, h)
         grown = np.zeros((h, w), np.uint8)
@@ -330,9 +330,13 @@ class AppearanceFloorSegmenter:
                 cv2.floodFill(self._lab, fill, (x, y), 0, step, step, flags)
         return (fill[1:-1, 1:-1] == 2).astype(np.uint8)
 
+    def _candidates(self, model, threshold, index):
+        """Pixels whose look is floor's under model and that are no darker than a shadow can
+        make the floor (bool, working size)."""
+        return (model[index] >= threshold) & (self._lab[:, :, 0] >= self._darkest)
+
     def _classify(self, model, threshold, index, full_size, fresh):
-        candidate = ((model[index] >= threshold)
-                     & (self._lab[:, :, 0] >= self._darkest)).astype(np.uint8)
+        candidate = self._candidates(model, threshold, index).astype(np.uint8)
         score = self._grow(candidate).astype(np.float32)
         if self.geometry is not None:
             score = floor_columns(score.astype(np.uint8), self._lab, self.geometry,
