@@ -86,6 +86,7 @@ def run_chain(seconds, config):
         from vision_msgs.msg import Detection2DArray
 
         from morbot_common.image_codec import array_to_image
+        from morbot_common.image_wire import keep_large_buffers
         from workshop.ai_driver_law import FollowLeaderLaw, candidates_from_msg
 
         law_keys = ("target_id", "angular_gain", "linear_gain", "desired_size_fraction", "max_linear",
@@ -109,6 +110,7 @@ def run_chain(seconds, config):
         rospy.init_node("bench_ftl_latency", anonymous=True, disable_signals=True)
         rospy.Subscriber("/detections/info", Detection2DArray, on_dets, queue_size=100, tcp_nodelay=True)
         rospy.Subscriber("/cmd_vel", Twist, on_cmd, queue_size=100, tcp_nodelay=True)
+        keep_large_buffers()  # as the camera nodes' publisher does (transport.CameraImagePublisher)
         img_pub = rospy.Publisher("/camera/image_raw", Image, queue_size=1)
         size_pub = rospy.Publisher("/image_size", Int32MultiArray, queue_size=1, latch=True)
         size_pub.publish(Int32MultiArray(data=[W, H]))

@@ -1,6 +1,9 @@
 """The newest-only worker: a slow handler sees the latest frame, never a backlog."""
+import os
 import threading
 import time
+
+import pytest
 
 from morbot_common.frame_worker import NewestOnlyWorker
 
@@ -45,3 +48,19 @@ def test_an_exception_in_the_handler_does_not_stop_the_worker():
         time.sleep(0.01)
     worker.stop()
     assert seen == ["good"] and len(errors) == 1
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+                    reason="needs CPU affinity masks and two cores")
+def test_the_worker_thread_runs_on_the_cores_it_is_given_and_the_callers_keep_theirs():
+    before = os.sched_getaffinity(0)
+    cores = {max(before)}
+    seen = []
+    worker = NewestOnlyWorker(lambda item: seen.append(os.sched_getaffinity(0)), cpu_affinity=cores)
+    worker.submit(1)
+    deadline = time.time() + 2.0
+    while not seen and time.time() < deadline:
+        time.sleep(0.01)
+    worker.stop()
+    assert seen == [cores] and worker.pinned is True
+    assert os.sched_getaffinity(0) == before

@@ -1,5 +1,6 @@
 """morbot_common.inference: the two backends, their errors, and the letterbox geometry."""
 import os
+import threading
 
 import numpy as np
 import pytest
@@ -185,3 +186,37 @@ def test_threads_zero_leaves_one_core_to_the_rest_of_the_robot():
     from morbot_common.inference import worker_threads
     assert [worker_threads(0, cores) for cores in (1, 2, 4, 6)] == [1, 1, 3, 5]
     assert worker_threads(2, 4) == 2 and worker_threads(1, 1) == 1
+
+
+def test_threads_zero_keeps_the_network_off_the_first_core():
+    from morbot_common.inference import network_cores
+    assert network_cores(0, [0, 1]) == {1}
+    assert network_cores(0, [3, 0, 2, 1]) == {1, 2, 3}   # the lowest core is the one left free
+    assert network_cores(0, [5]) is None                 # one core: nothing to keep free
+    assert network_cores(2, [0, 1, 2, 3]) is None         # an explicit count is not pinned
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+                    reason="needs CPU affinity masks and two cores")
+def test_threads_started_for_the_network_run_on_its_cores_and_the_caller_gets_its_mask_back():
+    from morbot_common.inference import threads_started_on
+    before = os.sched_getaffinity(0)
+    cores = {max(before)}
+    seen = []
+    with threads_started_on(cores):
+        t = threading.Thread(target=lambda: seen.append(os.sched_getaffinity(0)))
+        t.start()
+        t.join()
+    assert seen == [cores]
+    assert os.sched_getaffinity(0) == before
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+                    reason="needs CPU affinity masks and two cores")
+def test_a_model_loaded_with_threads_zero_names_the_cores_it_keeps_to(tmp_path):
+    path = str(tmp_path / "tiny.pt")
+    _tiny_torchscript(path)
+    before = os.sched_getaffinity(0)
+    assert load_model(path, threads=0).cores == set(sorted(before)[1:])
+    assert load_model(path, threads=1).cores is None
+    assert os.sched_getaffinity(0) == before  # loading changed nothing for the calling thread

@@ -9,7 +9,7 @@ publish_empty: true            # publish an empty Detection2DArray when nothing 
 nms_iou: 0.6                   # boxes of one class overlapping more than this IoU (0..1) are merged
 max_detections: 100            # most detections per frame
 backend: auto                  # auto (jetson_inference when NVIDIA's bindings import, else by file extension: .onnx -> onnxruntime, .pt/.ts -> torch), onnxruntime, torch, jetson_inference
-threads: 2                     # CPU threads of the inference backend (the JetBot and this PC have few cores); 0 = every core but one
+threads: 2                     # CPU threads of the inference backend (a JetBot and a 2-core PC have few cores); 0 = every core but one, kept on those cores
 input_width: 0                 # px, network input width (multiple of 32); 0 with input_height 0 = the model file's size
 input_height: 0                # px, network input height (multiple of 32); e.g. 320x256 takes a 4:3 frame with little padding
 max_rate: 0                    # Hz, most frames processed a second (the newest is taken); 0 = as fast as frames come

@@ -80,7 +80,8 @@ class DetectNetNode:
         info.database_version = 0
         self.vision_info_pub.publish(info)
 
-        self.camera = CameraFrames("detectnet", input_topic, self.on_frame, self.on_bad_frame)
+        self.camera = CameraFrames("detectnet", input_topic, self.on_frame, self.on_bad_frame,
+                                   cpu_affinity=getattr(model, "cores", None))
 
     def _read_tunables(self):
         return {"threshold": self.threshold}

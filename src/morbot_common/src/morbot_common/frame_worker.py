@@ -11,17 +11,23 @@ thread processes whatever is newest when it is free.
 max_rate_hz > 0 caps how often the handler starts (a robot that needs 5 detections a second
 leaves the rest of its CPU to the camera and the driver); frames arriving in between still
 replace each other, so the one processed next is the newest.
+cpu_affinity (a set of CPU numbers, None = any) keeps the worker thread on those cores, where
+the network's own threads are (morbot_common.inference.network_cores).
 """
 import threading
 import time
 import traceback
 
+from morbot_common.inference import keep_on_cores
+
 
 class NewestOnlyWorker:
     """Runs handler(item) on a background thread, always on the newest submitted item."""
 
-    def __init__(self, handler, name="worker", on_error=None, max_rate_hz=0.0):
+    def __init__(self, handler, name="worker", on_error=None, max_rate_hz=0.0, cpu_affinity=None):
         self._handler = handler
+        self.cpu_affinity = cpu_affinity
+        self.pinned = None  # after start: True/False whether cpu_affinity took effect
         self.min_period_s = 1.0 / max_rate_hz if max_rate_hz and max_rate_hz > 0 else 0.0
         self._on_error = on_error
         self._cond = threading.Condition()
@@ -51,6 +57,7 @@ class NewestOnlyWorker:
         self._thread.join(timeout)
 
     def _run(self):
+        self.pinned = keep_on_cores(self.cpu_affinity)
         next_start = 0.0
         while True:
             with self._cond:

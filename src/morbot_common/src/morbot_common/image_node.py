@@ -35,6 +35,7 @@ class CameraFrames:
     like an image_transport subscriber.
 
     name: prefix of the log lines (the node's short name) and the worker thread's name.
+    cpu_affinity: the cores on_frame runs on (the model's .cores), None = any.
     on_bad_frame(msg): called (after a throttled error naming the topic) when the frame has an
     unsupported encoding or inconsistent size, or is an empty, corrupt or unknown-format
     CompressedImage; the node publishes its "nothing seen" message.
@@ -42,7 +43,7 @@ class CameraFrames:
     """
 
     def __init__(self, name, topic, on_frame, on_bad_frame, log_period_s=LOG_PERIOD_S,
-                 stats_period_s=STATS_PERIOD_S, transport=None, max_rate_hz=None):
+                 stats_period_s=STATS_PERIOD_S, transport=None, max_rate_hz=None, cpu_affinity=None):
         self.name = name
         self.log_period_s = log_period_s
         self.stats_period_s = stats_period_s
@@ -50,14 +51,16 @@ class CameraFrames:
         self._on_bad_frame = on_bad_frame
         self.max_rate_hz = read_max_rate_param(name) if max_rate_hz is None else float(max_rate_hz)
         self.worker = NewestOnlyWorker(self._process, name=name, on_error=self.on_error,
-                                       max_rate_hz=self.max_rate_hz)
+                                       max_rate_hz=self.max_rate_hz, cpu_affinity=cpu_affinity)
         self._stats_last = (rospy.get_time(), 0, 0.0, 0)  # (time s, processed, busy s, received)
         self._bad_logged = {}   # fault kind -> when it was last logged (s)
         self.transport = transport or read_transport_param()
         self.sub = subscribe_frames(topic, self.transport, self.worker.submit)
-        rospy.loginfo("%s: reading %s frames from %s, %s", name, self.transport,
+        rospy.loginfo("%s: reading %s frames from %s, %s%s", name, self.transport,
                       self.sub.resolved_name, "at most %.3g frames/s" % self.max_rate_hz
-                      if self.max_rate_hz > 0 else "as fast as they come")
+                      if self.max_rate_hz > 0 else "as fast as they come",
+                      ", network on CPU %s" % ",".join(map(str, sorted(cpu_affinity)))
+                      if cpu_affinity else "")
 
     def _process(self, msg):
         """Worker thread: decode, hand over, log the rate now and then."""

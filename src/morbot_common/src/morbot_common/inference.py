@@ -14,8 +14,12 @@ the file, so a node can log one clear line and exit.
 Letterbox: networks want a fixed square input; resizing a 640x480 frame without keeping its aspect
 ratio would squash people. `letterbox` scales the image to fit and pads the rest; the returned
 scale and padding map boxes back to input-image pixels with `unletterbox_boxes`.
+Cores: with threads 0 the network gets every core but one, and it is kept on those cores
+(network_cores): the lowest-numbered core stays free for the camera, the ROS transport and the
+driver, and the network's threads neither wait behind them nor move between cores mid-frame.
 No ROS imports here: posenet, segnet and detectnet all import this module.
 """
+import contextlib
 import os
 
 import numpy as np
@@ -60,14 +64,59 @@ def backend_for_path(path):
     return "torch" if magic == b"PK" else "onnxruntime"
 
 
+def usable_cores():
+    """The CPUs this process may run on (its affinity mask where the OS has one)."""
+    if hasattr(os, "sched_getaffinity"):
+        return sorted(os.sched_getaffinity(0))
+    return list(range(os.cpu_count() or 1))
+
+
 def worker_threads(threads, cpu_count=None):
     """The network's thread count: threads itself when >= 1; 0 = every core but one (at least
     one), so that the camera, the driver and ROS keep a core on any robot computer."""
     threads = int(threads)
     if threads >= 1:
         return threads
-    cores = cpu_count if cpu_count is not None else (os.cpu_count() or 1)
+    cores = cpu_count if cpu_count is not None else len(usable_cores())
     return max(1, cores - 1)
+
+
+def network_cores(threads, cores=None):
+    """The CPUs the network's threads are kept on, or None to leave them to the scheduler.
+
+    threads 0 (every core but one): all of `cores` (default: usable_cores()) but the lowest,
+    which is left to the camera, the ROS transport and the driver. An explicit thread count, a
+    single core, or an OS without affinity masks: None."""
+    if int(threads) != 0 or not hasattr(os, "sched_setaffinity"):
+        return None
+    cores = sorted(usable_cores() if cores is None else cores)
+    return frozenset(cores[1:]) if len(cores) >= 2 else None
+
+
+def keep_on_cores(cores):
+    """Keeps the calling thread on `cores` (None: no change). False where the OS refused."""
+    if not cores:
+        return True
+    try:
+        os.sched_setaffinity(0, cores)  # Linux: 0 is the calling thread, not the whole process
+    except OSError:
+        return False
+    return True
+
+
+@contextlib.contextmanager
+def threads_started_on(cores):
+    """Threads started inside the block run on `cores` (a new thread inherits its creator's
+    mask); the calling thread gets its own mask back afterwards. None: no change."""
+    if not cores or not hasattr(os, "sched_getaffinity"):
+        yield
+        return
+    before = os.sched_getaffinity(0)
+    keep_on_cores(cores)
+    try:
+        yield
+    finally:
+        keep_on_cores(before)
 
 
 def load_model(path, backend="auto", threads=2, device="cpu", input_hw=None):
@@ -76,7 +125,9 @@ def load_model(path, backend="auto", threads=2, device="cpu", input_hw=None):
 
     backend: 'auto' (by extension), 'onnxruntime' or 'torch'.
     threads: CPU threads for the backend's intra-op pool (2 on a two-core robot computer); 0 =
-        every core but one (worker_threads).
+        every core but one (worker_threads), the pool's threads kept on those cores; the
+        returned model's .cores names them (network_cores; None: not pinned), for the thread that
+        calls run() to keep itself there too (keep_on_cores).
     device: 'cpu', or 'cuda' to ask for the GPU (onnxruntime's CUDA provider or torch on cuda);
     falls back to the CPU when the GPU is not available.
     input_hw: (height, width) in pixels to run an ONNX image model at instead of the size its file
@@ -94,10 +145,15 @@ def load_model(path, backend="auto", threads=2, device="cpu", input_hw=None):
         raise ModelLoadError("model file %s is empty" % path)
     if backend == "auto":
         backend = backend_for_path(path)
+    cores = network_cores(threads)
     threads = worker_threads(threads)
-    if backend == "onnxruntime":
-        return OnnxModel(path, threads=threads, device=device, input_hw=input_hw)
-    return TorchScriptModel(path, threads=threads, device=device)
+    with threads_started_on(cores):  # onnxruntime starts its pool threads in the session
+        if backend == "onnxruntime":
+            model = OnnxModel(path, threads=threads, device=device, input_hw=input_hw)
+        else:
+            model = TorchScriptModel(path, threads=threads, device=device)
+    model.cores = cores
+    return model
 
 
 def _as_input_list(inputs, names):

@@ -13,7 +13,12 @@ Subscribing (the perception and line nodes):
 frame_to_bgr raises FrameError (a ValueError with a one-line text) for every bad frame: an
 unsupported raw encoding, inconsistent sizes, an empty CompressedImage, an unknown `format`,
 corrupt JPEG data.
+Raw frames arrive as ImageView, a sensor_msgs/Image whose data is a view of the received message
+(no copy of the pixels). Both ends tell glibc to keep frame-sized buffers in its heap
+(morbot_common.image_wire.keep_large_buffers) before rospy allocates any for them.
 """
+import struct
+
 import rospy
 from sensor_msgs.msg import CompressedImage, Image
 
@@ -21,10 +26,39 @@ from morbot_common.compressed import (DEFAULT_JPEG_QUALITY, CompressedImageError
                                       array_to_compressed, check_transport, decode_compressed,
                                       transport_topic)
 from morbot_common.image_codec import BadImage, UnsupportedEncoding, array_to_image, image_to_bgr
+from morbot_common.image_wire import keep_large_buffers, split_image
 
 # rospy's default 64 kB receive buffer would queue a 900 kB frame in pieces, i.e. old frames.
 IMAGE_BUFF_SIZE_BYTES = 2 ** 24
 FRAME_ERRORS = (UnsupportedEncoding, BadImage, CompressedImageError)
+_DATA_LENGTH = struct.Struct("<I")
+
+
+class ImageView(Image):
+    """sensor_msgs/Image whose data is a memoryview of the received message, not a copy of it.
+
+    Same type and md5sum as sensor_msgs/Image on the wire; it can be published again."""
+
+    __slots__ = ()
+
+    def deserialize(self, buff):
+        (self.header.seq, secs, nsecs, self.header.frame_id, self.height, self.width,
+         self.encoding, self.is_bigendian, self.step, self.data) = split_image(buff)
+        self.header.stamp = rospy.Time(secs, nsecs)
+        return self
+
+    def serialize(self, buff):
+        view = self.data
+        if not isinstance(view, memoryview):
+            return Image.serialize(self, buff)
+        self.data = b""
+        try:  # data is the last field: every other field as genpy writes it, then the view
+            Image.serialize(self, buff)
+        finally:
+            self.data = view
+        buff.seek(-_DATA_LENGTH.size, 1)
+        buff.write(_DATA_LENGTH.pack(len(view)))
+        buff.write(view)
 
 
 def frame_to_bgr(msg):
@@ -52,7 +86,8 @@ def subscribe_frames(base_topic, transport, callback, queue_size=1):
     The base name is resolved first (namespace and remappings), as image_transport does: a
     remapped `camera/image_raw:=/front/image_raw` reads /front/image_raw/compressed."""
     topic = transport_topic(rospy.resolve_name(base_topic), transport)
-    msg_type = CompressedImage if transport == "compressed" else Image
+    keep_large_buffers()
+    msg_type = CompressedImage if transport == "compressed" else ImageView
     return rospy.Subscriber(topic, msg_type, callback, queue_size=queue_size,
                             buff_size=IMAGE_BUFF_SIZE_BYTES, tcp_nodelay=True)
 
@@ -62,6 +97,7 @@ class CameraImagePublisher:
 
     def __init__(self, topic, jpeg_quality=DEFAULT_JPEG_QUALITY, queue_size=1):
         self.jpeg_quality = int(jpeg_quality)
+        keep_large_buffers()
         self.raw = rospy.Publisher(topic, Image, queue_size=queue_size)
         self.compressed = rospy.Publisher(transport_topic(self.raw.resolved_name, "compressed"),
                                           CompressedImage, queue_size=queue_size)

@@ -1,13 +1,15 @@
-"""What the node does to receive camera frames cheaply (standard library only, no ROS here).
+"""Moving camera frames through rospy cheaply (standard library only, no ROS here).
 
-A 640x480 bgr8 frame is 0.9 MB, 30 times a second. Two costs of receiving it in Python are
-avoidable:
+A 640x480 bgr8 frame is 0.9 MB, 30 times a second. Two costs of sending and receiving it in
+Python are avoidable:
 - glibc serves each buffer of that size with a fresh mmap (its threshold starts at 128 KiB), so
-  every received frame faults in new zeroed pages, and the kernel time of that is larger than
-  the JPEG encode of the frame. keep_large_buffers() makes glibc keep such buffers in its heap
-  and reuse them.
+  every frame sent or received faults in new zeroed pages, and the kernel time of that is
+  larger than the JPEG encode of the frame. keep_large_buffers() makes glibc keep such buffers
+  in its heap and reuse them. morbot_common.transport calls it for every camera publisher and
+  raw frame subscription, web_video_server at its start.
 - rospy's generated sensor_msgs/Image.deserialize copies the pixel data out of the received
-  message once more; split_image() reads the fields and leaves the data a view of the message.
+  message once more; split_image() reads the fields and leaves the data a view of the message
+  (morbot_common.transport.ImageView, the message class of every raw frame subscription).
 """
 import ctypes
 import struct

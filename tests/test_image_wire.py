@@ -1,4 +1,4 @@
-"""web_video_server.ros_wire: camera frames are read without a copy of their pixels, and glibc
+"""morbot_common.image_wire: camera frames are read without a copy of their pixels, and glibc
 keeps frame-sized buffers in its heap instead of mapping fresh pages for each one."""
 import io
 import os
@@ -11,7 +11,7 @@ import pytest
 import rospy
 from sensor_msgs.msg import Image
 
-from web_video_server.ros_wire import split_image
+from morbot_common.image_wire import split_image
 
 
 def serialized(height, width, encoding, step, frame_id="camera", seq=7, stamp=(12, 345)):
@@ -50,7 +50,7 @@ def test_a_message_cut_short_is_an_error():
 _IN_HEAP = """
 import ctypes, sys
 sys.path[:0] = %r
-from web_video_server.ros_wire import keep_large_buffers
+from morbot_common.image_wire import keep_large_buffers
 if sys.argv[1] == "keep":
     assert keep_large_buffers()
 buffers = [bytearray(4 * 1024 * 1024) for _ in range(3)]
@@ -72,3 +72,14 @@ def test_keep_large_buffers_serves_frame_sized_buffers_from_the_heap():
         counts[mode] = int(out.stdout)
     # glibc's default maps each 4 MiB buffer on its own; afterwards all three lie in the heap.
     assert counts == {"default": 0, "keep": 3}
+
+
+def test_an_image_view_decodes_and_publishes_like_a_sensor_msgs_image():
+    from morbot_common.transport import ImageView, frame_to_bgr
+    buff = serialized(480, 640, "bgr8", 1920)
+    ref, view = Image().deserialize(buff), ImageView().deserialize(buff)
+    assert isinstance(view.data, memoryview) and view.header.stamp == ref.header.stamp
+    assert (frame_to_bgr(view) == frame_to_bgr(ref)).all()
+    again = io.BytesIO()
+    view.serialize(again)  # a node may publish what it received
+    assert again.getvalue() == buff and ImageView._md5sum == Image._md5sum
