@@ -204,6 +204,7 @@ def latencies_ms(dets, cmds, t0, t1):
 
 def test_1_follow_the_leader_across_the_link_and_stop_when_it_is_cut(machines):
     m = machines
+    m.link(True)  # another test may have left the laptop cut off
     first_det = wait_for(lambda: [d for d in m.records("det") if d["boxes"]], 90.0, 0.2)
     assert first_det, "no detection with a box from the laptop within 90 s (logs in %s)" % m.logs
     t_first = first_det[0]["t"]
