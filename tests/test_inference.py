@@ -188,6 +188,10 @@ def test_threads_zero_leaves_one_core_to_the_rest_of_the_robot():
     assert worker_threads(2, 4) == 2 and worker_threads(1, 1) == 1
 
 
+needs_two_cores = pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+                                     reason="needs CPU affinity masks and two cores")
+
+
 def test_threads_zero_keeps_the_network_off_the_first_core():
     from morbot_common.inference import network_cores
     assert network_cores(0, [0, 1]) == {1}
@@ -196,8 +200,7 @@ def test_threads_zero_keeps_the_network_off_the_first_core():
     assert network_cores(2, [0, 1, 2, 3]) is None         # an explicit count is not pinned
 
 
-@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
-                    reason="needs CPU affinity masks and two cores")
+@needs_two_cores
 def test_threads_started_for_the_network_run_on_its_cores_and_the_caller_gets_its_mask_back():
     from morbot_common.inference import threads_started_on
     before = os.sched_getaffinity(0)
@@ -211,8 +214,7 @@ def test_threads_started_for_the_network_run_on_its_cores_and_the_caller_gets_it
     assert os.sched_getaffinity(0) == before
 
 
-@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
-                    reason="needs CPU affinity masks and two cores")
+@needs_two_cores
 def test_a_model_loaded_with_threads_zero_names_the_cores_it_keeps_to(tmp_path):
     path = str(tmp_path / "tiny.pt")
     _tiny_torchscript(path)
