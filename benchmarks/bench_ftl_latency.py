@@ -21,8 +21,15 @@ publisher -> detectnet's receive thread -> its newest-only worker -> AI_driver -
 listener), and each hop waits for a free core; "camera stamp -> /detections/info" is printed
 to show how much of it is spent before AI_driver. Pre-processing and decoding (about 1 ms) are
 in the chain but not in the bare model.
+The floor: the same chain with a 0 ms detector (benchmarks/ftl_floor_node.py: detectnet's frame
+path and message builder, without pre-processing, network or decoding), run as a third
+configuration. Its latency is printed as a fraction of the robot configuration's bare model:
+the part of the 1.5x that the ROS transport and the thread hand-offs take before any image
+work is done. The bare model's own p95 (back to back) and its median when it runs once per
+camera frame are printed too.
 
-Run: source tools/env.sh && python3 benchmarks/bench_ftl_latency.py [--seconds 15] [--config robot]
+Run: source tools/env.sh && python3 benchmarks/bench_ftl_latency.py [--seconds 15]
+     [--config pc|robot|floor]
 """
 import argparse
 import os
@@ -42,7 +49,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "src", "workshop", "config", "ai_driver.yaml")
 W, H = 640, 480
 GOAL_RATIO = 1.5
+CAMERA_HZ = 30.0
 POSITIONS = 30
+FLOOR = "floor"  # the chain with ftl_floor_node.py in place of detectnet
+FLOOR_NODE = os.path.join(ROOT, "benchmarks", "ftl_floor_node.py")
 
 
 def frames():
@@ -50,7 +60,9 @@ def frames():
     return [grace_hopper_frame(int(round(i * 330.0 / (POSITIONS - 1)))) for i in range(POSITIONS)]
 
 
-def bare_model_ms(config, n=30):
+def bare_model_ms(config, n=30, period_s=0.0):
+    """(median, p95) ms of model.run on a ready blob: back to back, or one run every period_s
+    seconds (the camera's cadence, as in the chain)."""
     from detectnet import nanodet
     det = make_detector(detectnet_params(config))
     blob, _ = nanodet.preprocess(frames()[10], det.input_size_px)
@@ -61,7 +73,8 @@ def bare_model_ms(config, n=30):
         t0 = time.perf_counter()
         det.model.run(blob)
         times.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(times))
+        time.sleep(max(0.0, period_s - times[-1]))
+    return 1e3 * float(np.median(times)), 1e3 * float(np.percentile(times, 95))
 
 
 def run_chain(seconds, config):
@@ -74,10 +87,13 @@ def run_chain(seconds, config):
             print("roscore did not come up; skipped")
             return None
         subprocess.run(["rosparam", "load", CONFIG, "/AI_driver"], env=env, check=True)
-        for path in DETECTNET_CONFIGS[config]:
-            subprocess.run(["rosparam", "load", path, "/detectnet"], env=env, check=True)
-        for cmd in (["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"],
-                    ["rosrun", "workshop", "ai_driver.py", "__name:=AI_driver"]):
+        if config == FLOOR:
+            detector = [sys.executable, FLOOR_NODE, "__name:=detectnet"]
+        else:
+            for path in DETECTNET_CONFIGS[config]:
+                subprocess.run(["rosparam", "load", path, "/detectnet"], env=env, check=True)
+            detector = ["rosrun", "detectnet", "detectnet_ros_node.py", "__name:=detectnet"]
+        for cmd in (detector, ["rosrun", "workshop", "ai_driver.py", "__name:=AI_driver"]):
             procs.append(spawn(cmd, env))
         import rospy
         from geometry_msgs.msg import Twist
@@ -123,7 +139,7 @@ def run_chain(seconds, config):
         time.sleep(0.5)
         with lock:
             del dets[:], cmds[:]
-        sent, elapsed = publish_paced(img_pub, lambda i: msgs[i % len(msgs)], 30.0, seconds, rospy.get_rostime)
+        sent, elapsed = publish_paced(img_pub, lambda i: msgs[i % len(msgs)], CAMERA_HZ, seconds, rospy.get_rostime)
         time.sleep(1.0)
         with lock:
             d_list, c_list = list(dets), list(cmds)
@@ -140,72 +156,91 @@ def run_chain(seconds, config):
         if ages:
             print("%s camera stamp -> /detections/info here: p50 %.1f ms, p95 %.1f ms" % (
                 config, 1e3 * float(np.percentile(ages, 50)), 1e3 * float(np.percentile(ages, 95))))
-        print("%s chain: %d frames at 30 Hz in %.1f s -> %d Detection2DArray (%.1f/s) -> %d /cmd_vel "
-              "(%d steering, %d unmatched)" % (config, sent, elapsed, len(d_list), len(d_list) / elapsed,
-                                               len(c_list), moving, unmatched))
+        print("%s chain: %d frames at %g Hz in %.1f s -> %d Detection2DArray (%.1f/s) -> %d /cmd_vel "
+              "(%d steering, %d unmatched)" % (config, sent, CAMERA_HZ, elapsed, len(d_list),
+                                               len(d_list) / elapsed, len(c_list), moving, unmatched))
         return latencies
     finally:
         for p in reversed(procs):
             kill_group(p)
 
 
+CONFIGS = tuple(DETECTNET_CONFIGS) + (FLOOR,)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=15.0)
-    ap.add_argument("--config", choices=("both",) + tuple(DETECTNET_CONFIGS), default="both")
+    ap.add_argument("--config", choices=("all",) + CONFIGS, default="all",
+                    help="all (the default): pc, robot and the floor, each in a process of its own")
     args = ap.parse_args()
     cv2.setNumThreads(1)
     print("machine: %d CPU cores, load average %.1f" % (os.cpu_count() or 0, os.getloadavg()[0]))
-    if args.config == "both":
+    if args.config == "all":
         return compare_configs(args.seconds)
-    results = {}
-    for config in [args.config]:
+    config = args.config
+    bare = bare_p95 = float("nan")
+    if config != FLOOR:
         params = detectnet_params(config)
         before = bare_model_ms(config)
-        latencies = run_chain(args.seconds, config)
+    latencies = run_chain(args.seconds, config)
+    if config != FLOOR:
         after = bare_model_ms(config)
-        bare = float(np.median([before, after]))
-        print("%s bare model (%s, %d thread(s)): median %.1f ms before, %.1f ms after the run"
-              % (config, params["model_name"], params["threads"], before, after))
-        if not latencies:
-            print("%s: no /cmd_vel matched to a frame" % config)
-            results[config] = None
-            continue
-        p50, p95 = (1e3 * float(np.percentile(latencies, q)) for q in (50, 95))
-        results[config] = (p50, p95, bare)
-        print("RESULT %s %.3f %.3f %.3f" % (config, p50, p95, bare))
-    return report(results)
+        at_cadence = bare_model_ms(config, period_s=1.0 / CAMERA_HZ)
+        bare = float(np.median([before[0], after[0]]))
+        bare_p95 = max(before[1], after[1])
+        print("%s bare model (%s, %d thread(s)): median %.1f ms before, %.1f ms after the run; "
+              "its own p95 %.1f ms; run once per camera frame (%g Hz) instead of back to back: "
+              "median %.1f ms" % (config, params["model_name"], params["threads"], before[0],
+                                  after[0], bare_p95, CAMERA_HZ, at_cadence[0]))
+    if not latencies:
+        print("%s: no /cmd_vel matched to a frame" % config)
+        return report({config: None})
+    p50, p95 = (1e3 * float(np.percentile(latencies, q)) for q in (50, 95))
+    print("RESULT %s %.3f %.3f %.3f %.3f" % (config, p50, p95, bare, bare_p95))
+    return report({config: (p50, p95, bare, bare_p95)})
 
 
 def compare_configs(seconds):
     """Each configuration in a process of its own (rospy joins one master per process)."""
     results = {}
-    for config in DETECTNET_CONFIGS:
+    for config in CONFIGS:
         out = subprocess.run([sys.executable, os.path.abspath(__file__), "--config", config,
                               "--seconds", str(seconds)], stdout=subprocess.PIPE,
                              stderr=subprocess.STDOUT, universal_newlines=True).stdout
         results[config] = None
         for line in out.splitlines():
             if line.startswith("RESULT "):
-                _, name, p50, p95, bare = line.split()
-                results[config] = (float(p50), float(p95), float(bare))
-            elif not line.startswith(("robot chain p95", "config ", "machine:", "load average now")) and \
-                    not line.startswith(tuple("%-6s " % c for c in DETECTNET_CONFIGS)):
+                results[config] = tuple(float(v) for v in line.split()[2:])
+            elif not line.startswith(("robot chain p95", "config ", "machine:", "load average now",
+                                      "without a network")) and \
+                    not line.startswith(tuple("%-6s " % c for c in CONFIGS)):
                 print(line)
         print("load average after the %s run: %.1f" % (config, os.getloadavg()[0]))
     return report(results)
 
 
 def report(results):
+    """The table; the goal line when the robot ran; where the floor lies when it ran too."""
     print("load average now: %.1f" % os.getloadavg()[0])
     print("%-6s %9s %9s %9s %9s %9s" % ("config", "model ms", "p50 ms", "p95 ms", "p50/model", "p95/model"))
-    for config, r in results.items():
-        if r:
-            print("%-6s %9.1f %9.1f %9.1f %9.2f %9.2f" % (config, r[2], r[0], r[1], r[0] / r[2], r[1] / r[2]))
     robot = results.get("robot")
+    for config, r in results.items():
+        if r and config != FLOOR:
+            print("%-6s %9.1f %9.1f %9.1f %9.2f %9.2f" % (config, r[2], r[0], r[1], r[0] / r[2], r[1] / r[2]))
+        elif r:  # no model of its own: against the robot's, when it ran
+            ratios = (r[0] / robot[2], r[1] / robot[2]) if robot else (float("nan"),) * 2
+            print("%-6s %9s %9.1f %9.1f %9.2f %9.2f  (no network; against the robot's model)"
+                  % ((config, "-", r[0], r[1]) + ratios))
     if robot:
         ok = robot[1] / robot[2] <= GOAL_RATIO
         print("robot chain p95 <= %.1fx its bare model: %s" % (GOAL_RATIO, "ok" if ok else "MISSED"))
+        floor = results.get(FLOOR)
+        if floor:
+            print("without a network the chain takes p50 %.2fx, p95 %.2fx of the robot's "
+                  "bare model (whose own p95 is %.2fx its median); with the model, %.2fx at the median "
+                  "before any pre-processing or decoding" % (floor[0] / robot[2], floor[1] / robot[2],
+                                                             robot[3] / robot[2], 1 + floor[0] / robot[2]))
     return 0 if all(results.values()) else 1
 
 
