@@ -60,11 +60,10 @@ def frames():
     return [grace_hopper_frame(int(round(i * 330.0 / (POSITIONS - 1)))) for i in range(POSITIONS)]
 
 
-def bare_model_ms(config, n=30, period_s=0.0):
-    """(median, p95) ms of model.run on a ready blob: back to back, or one run every period_s
-    seconds (the camera's cadence, as in the chain)."""
+def bare_model_ms(det, n=30, period_s=0.0):
+    """(median, p95) ms of det's model.run on a ready blob: back to back, or one run every
+    period_s seconds (the camera's cadence, as in the chain)."""
     from detectnet import nanodet
-    det = make_detector(detectnet_params(config))
     blob, _ = nanodet.preprocess(frames()[10], det.input_size_px)
     for _ in range(5):
         det.model.run(blob)
@@ -182,11 +181,12 @@ def main():
     bare = bare_p95 = float("nan")
     if config != FLOOR:
         params = detectnet_params(config)
-        before = bare_model_ms(config)
+        det = make_detector(params)
+        before = bare_model_ms(det)
     latencies = run_chain(args.seconds, config)
     if config != FLOOR:
-        after = bare_model_ms(config)
-        at_cadence = bare_model_ms(config, period_s=1.0 / CAMERA_HZ)
+        after = bare_model_ms(det)
+        at_cadence = bare_model_ms(det, period_s=1.0 / CAMERA_HZ)
         bare = float(np.median([before[0], after[0]]))
         bare_p95 = max(before[1], after[1])
         print("%s bare model (%s, %d thread(s)): median %.1f ms before, %.1f ms after the run; "
