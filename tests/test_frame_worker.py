@@ -3,8 +3,7 @@ import os
 import threading
 import time
 
-import pytest
-
+from cpu_affinity import needs_two_cores
 from morbot_common.frame_worker import NewestOnlyWorker
 
 
@@ -50,8 +49,7 @@ def test_an_exception_in_the_handler_does_not_stop_the_worker():
     assert seen == ["good"] and len(errors) == 1
 
 
-@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
-                    reason="needs CPU affinity masks and two cores")
+@needs_two_cores
 def test_the_worker_thread_runs_on_the_cores_it_is_given_and_the_callers_keep_theirs():
     before = os.sched_getaffinity(0)
     cores = {max(before)}

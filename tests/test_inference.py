@@ -5,6 +5,7 @@ import threading
 import numpy as np
 import pytest
 
+from cpu_affinity import needs_two_cores
 from morbot_common import inference
 from morbot_common.inference import (ModelLoadError, letterbox, letterbox_params, load_model,
                                      unletterbox_boxes, unletterbox_points)
@@ -186,10 +187,6 @@ def test_threads_zero_leaves_one_core_to_the_rest_of_the_robot():
     from morbot_common.inference import worker_threads
     assert [worker_threads(0, cores) for cores in (1, 2, 4, 6)] == [1, 1, 3, 5]
     assert worker_threads(2, 4) == 2 and worker_threads(1, 1) == 1
-
-
-needs_two_cores = pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
-                                     reason="needs CPU affinity masks and two cores")
 
 
 def test_threads_zero_keeps_the_network_off_the_first_core():
