@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Stand-in for detectnet with no network, for bench_ftl_latency.py --floor: what the FTL chain
+"""Stand-in for detectnet with no network, for `bench_ftl_latency.py --config floor`: what the FTL chain
 costs with a 0 ms detector.
 
 It reads frames exactly as detectnet does (morbot_common.image_node.CameraFrames: the same
